@@ -1,0 +1,1 @@
+"""slidechain Python glue: one importable module per stage, nothing runs at import."""

@@ -1,0 +1,499 @@
+"""Scene configuration: load, fill defaults, validate, and the layered-section geometry.
+
+A scene is one YAML file checked against ``workflow/schemas/scene.schema.yaml`` (types, SI
+units, defaults, bounds, no unknown keys) and then against the cross-key rules below (the
+section is closed and simple, layers neither overlap nor leave gaps, every material used is
+defined, sensors lie inside, every piece of the outer boundary carries exactly one named
+condition, ...). Any violation raises :class:`SceneError` whose message names the file, the
+key path, the value and what is allowed; ``main`` prints it and exits 1 without a traceback.
+
+Geometry model (documented in docs/scene.md): a section between x_left and x_right whose ground
+surface and layer bottoms are polylines spanning [x_left, x_right] with strictly increasing x.
+Layer i lies between polyline i (0 = surface) and polyline i + 1 (its bottom).
+
+Entry point: ``python -m scripts.scene CONFIG.yaml [...]`` checks each file.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import re
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+import jsonschema
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+SCHEMA_PATH = ROOT / "workflow" / "schemas" / "scene.schema.yaml"
+
+# Numeric tags shared with FreeFEM (labels) and gmsh (physical groups): boundary segment i
+# (0-based, in scene order) has curve tag BOUNDARY_TAG0 + i; layer i has surface tag
+# REGION_TAG0 + i. Defined here once; scripts/mesh.py writes them to tags.json / tags.idp.
+BOUNDARY_TAG0 = 1
+REGION_TAG0 = 101
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads 1e-4 and 1.0e7 as floats (YAML 1.2), not as strings."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+    |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."),
+)
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Parse a YAML file with scientific notation read as numbers."""
+    with open(path) as fh:
+        return yaml.load(fh, Loader=_Loader)
+
+
+class SceneError(ValueError):
+    """A scene file that cannot be used; the message is meant for the user as is."""
+
+
+def _keypath(parts: Iterable[Any]) -> str:
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out or "(top level)"
+
+
+def load_schema() -> dict:
+    return read_yaml(SCHEMA_PATH)
+
+
+def _with_defaults(validator_class):
+    """A validator class that fills ``default`` values of absent properties while validating."""
+    validate_properties = validator_class.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        if isinstance(instance, dict):
+            for key, sub in properties.items():
+                if isinstance(sub, dict) and "default" in sub and key not in instance:
+                    instance[key] = copy.deepcopy(sub["default"])
+        yield from validate_properties(validator, properties, instance, schema)
+
+    return jsonschema.validators.extend(validator_class, {"properties": set_defaults})
+
+
+_DefaultFilling = _with_defaults(jsonschema.Draft202012Validator)
+
+
+def _describe(err: jsonschema.ValidationError) -> str:
+    """What is allowed, in words, for one schema violation."""
+    v, s = err.validator, err.validator_value
+    if v == "type":
+        return f"must be of type {s}"
+    if v in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
+        op = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}[v]
+        extra = err.schema.get("description", "")
+        return f"must be {op} {s}" + (f" ({extra})" if extra else "")
+    if v == "enum":
+        return "must be one of: " + ", ".join(map(str, s))
+    if v == "pattern":
+        return err.schema.get("description", f"must match {s}")
+    if v in ("minItems", "maxItems"):
+        return f"must have {'at least' if v == 'minItems' else 'at most'} {s} items"
+    if v == "minProperties":
+        return f"must have at least {s} entries"
+    if v == "uniqueItems":
+        return "items must be unique"
+    return err.message
+
+
+def _schema_errors(data: dict, schema: dict) -> list[str]:
+    validator = _DefaultFilling(schema)
+    lines = []
+    for err in sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.absolute_path))):
+        path = list(err.absolute_path)
+        if err.validator == "additionalProperties" and isinstance(err.instance, dict):
+            allowed = sorted(err.schema.get("properties", {}))
+            for key in sorted(set(err.instance) - set(allowed)):
+                if allowed:
+                    hint = "allowed keys: " + ", ".join(allowed)
+                else:
+                    hint = "not a valid entry here"
+                lines.append(f"{_keypath(path + [key])}: unknown key ({hint})")
+            continue
+        if err.validator == "required":
+            missing = [k for k in err.validator_value if k not in err.instance]
+            for key in missing:
+                lines.append(f"{_keypath(path + [key])}: missing (required key)")
+            continue
+        if err.validator == "propertyNames":
+            lines.append(f"{_keypath(path)}: key {err.instance!r} is not a valid name "
+                         "(a letter, then letters, digits or underscores)")
+            continue
+        lines.append(f"{_keypath(path)} = {err.instance!r}: {_describe(err)}")
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+# Geometry
+# ---------------------------------------------------------------------------------------------
+def interp(poly: list[list[float]], x: float) -> float:
+    """y of a polyline with strictly increasing x at abscissa x (clamped at the ends)."""
+    if x <= poly[0][0]:
+        return poly[0][1]
+    for (x0, y0), (x1, y1) in zip(poly, poly[1:]):
+        if x <= x1:
+            return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    return poly[-1][1]
+
+
+def polygon_area(poly: list[tuple[float, float]]) -> float:
+    """Signed area (shoelace; positive when counter-clockwise)."""
+    a = 0.0
+    for (x0, y0), (x1, y1) in zip(poly, poly[1:] + poly[:1]):
+        a += x0 * y1 - x1 * y0
+    return 0.5 * a
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One straight piece of the outer boundary."""
+    side: str            # surface | base | left | right
+    p0: tuple[float, float]
+    p1: tuple[float, float]
+    layer: str | None    # the layer of a left/right piece
+
+
+def polylines(scene: dict) -> list[list[list[float]]]:
+    """[surface, bottom of layer 0, bottom of layer 1, ...]."""
+    sec = scene["section"]
+    return [sec["surface"]] + [layer["bottom"] for layer in sec["layers"]]
+
+
+def breakpoints(scene: dict, side: str) -> list[float]:
+    """x of the boundary-segment ends that split the surface or base polyline."""
+    xs = []
+    for b in scene["boundaries"]:
+        if b["side"] == side and "x_range" in b:
+            xs.extend(b["x_range"])
+    return xs
+
+
+def refined_polyline(poly: list[list[float]], extra_x: Iterable[float]) -> list[tuple[float, float]]:
+    """The polyline with vertices inserted at the given x (kept unique, sorted)."""
+    pts = {round(p[0], 12): (p[0], p[1]) for p in poly}
+    lo, hi = poly[0][0], poly[-1][0]
+    for x in extra_x:
+        if lo < x < hi and round(x, 12) not in pts:
+            pts[round(x, 12)] = (x, interp(poly, x))
+    return [pts[k] for k in sorted(pts)]
+
+
+def layer_polygon(scene: dict, i: int) -> list[tuple[float, float]]:
+    """Counter-clockwise polygon of layer i (bottom left->right, top right->left)."""
+    lines = polylines(scene)
+    top = lines[i]
+    bottom = lines[i + 1]
+    if i == 0:
+        top = refined_polyline(top, breakpoints(scene, "surface"))
+    if i + 1 == len(lines) - 1:
+        bottom = refined_polyline(bottom, breakpoints(scene, "base"))
+    return [tuple(p) for p in bottom] + [tuple(p) for p in reversed(top)]
+
+
+def outer_pieces(scene: dict) -> list[Piece]:
+    """The outer boundary as straight pieces, split where boundary segments start or end."""
+    lines = polylines(scene)
+    layers = scene["section"]["layers"]
+    surf = refined_polyline(lines[0], breakpoints(scene, "surface"))
+    base = refined_polyline(lines[-1], breakpoints(scene, "base"))
+    pieces = [Piece("surface", a, b, None) for a, b in zip(surf, surf[1:])]
+    pieces += [Piece("base", a, b, None) for a, b in zip(base, base[1:])]
+    for i, layer in enumerate(layers):
+        top, bot = lines[i], lines[i + 1]
+        # A layer may pinch out at a side (zero thickness there): that side has no piece.
+        if top[0][1] > bot[0][1]:
+            pieces.append(Piece("left", tuple(bot[0]), tuple(top[0]), layer["name"]))
+        if top[-1][1] > bot[-1][1]:
+            pieces.append(Piece("right", tuple(bot[-1]), tuple(top[-1]), layer["name"]))
+    return pieces
+
+
+def segment_of(scene: dict, piece: Piece) -> list[int]:
+    """Indices of the boundary segments that claim a piece (exactly one when valid)."""
+    owners = []
+    xm = 0.5 * (piece.p0[0] + piece.p1[0])
+    for k, b in enumerate(scene["boundaries"]):
+        if b["side"] != piece.side:
+            continue
+        if piece.side in ("surface", "base"):
+            x0, x1 = b.get("x_range", [-math.inf, math.inf])
+            if not (x0 < xm < x1):
+                continue
+        elif "layers" in b and piece.layer not in b["layers"]:
+            continue
+        owners.append(k)
+    return owners
+
+
+def inside(scene: dict, x: float, y: float) -> bool:
+    """True when (x, y) lies strictly inside the section."""
+    sec = scene["section"]
+    if not (sec["x_left"] < x < sec["x_right"]):
+        return False
+    lines = polylines(scene)
+    return interp(lines[-1], x) < y < interp(lines[0], x)
+
+
+def layer_at(scene: dict, x: float, y: float) -> int | None:
+    """Index of the layer containing (x, y), or None outside."""
+    if not inside(scene, x, y):
+        return None
+    lines = polylines(scene)
+    for i in range(len(lines) - 1):
+        if interp(lines[i + 1], x) <= y:
+            return i
+    return None
+
+
+# ---------------------------------------------------------------------------------------------
+# Cross-key rules
+# ---------------------------------------------------------------------------------------------
+def _semantic_errors(scene: dict) -> list[str]:
+    errs: list[str] = []
+    sec = scene["section"]
+    xl, xr = sec["x_left"], sec["x_right"]
+    if not xr > xl:
+        return [f"section.x_right = {xr!r}: must be > section.x_left ({xl!r})"]
+    scale = max(1.0, abs(xl), abs(xr))
+    tol = 1e-9 * scale
+
+    # Polylines: closed against the sides, strictly increasing x (no overhang, no self-crossing).
+    names = ["section.surface"] + [f"section.layers[{i}].bottom" for i in range(len(sec["layers"]))]
+    lines = polylines(scene)
+    for name, poly in zip(names, lines):
+        if abs(poly[0][0] - xl) > tol or abs(poly[-1][0] - xr) > tol:
+            errs.append(f"{name} = {poly!r}: the section is open: the polyline must start at "
+                        f"x_left = {xl} and end at x_right = {xr}")
+            continue
+        for j, (a, b) in enumerate(zip(poly, poly[1:])):
+            if not b[0] > a[0]:
+                errs.append(f"{name}[{j + 1}] = {b!r}: self-intersecting or overhanging section: "
+                            f"x must increase strictly along the polyline (previous x = {a[0]})")
+                break
+    if errs:
+        return errs
+
+    # Layers: each bottom strictly below its top (no overlap, no gap or zero thickness), except
+    # that a layer may pinch out at x_left or x_right (a toe on the base, as in Griffiths & Lane).
+    for i in range(len(lines) - 1):
+        top, bot = lines[i], lines[i + 1]
+        xs = sorted({p[0] for p in top} | {p[0] for p in bot})
+        for x in xs:
+            dy = interp(top, x) - interp(bot, x)
+            at_side = abs(x - xl) <= tol or abs(x - xr) <= tol
+            if dy < -tol or (dy <= tol and not at_side):
+                what = "overlaps the layer above" if dy < -tol else "has zero thickness (a gap)"
+                errs.append(f"section.layers[{i}].bottom = {bot!r}: layer "
+                            f"'{sec['layers'][i]['name']}' {what} at x = {x:g} (top y = "
+                            f"{interp(top, x):g}, bottom y = {interp(bot, x):g}); each bottom must "
+                            "lie strictly below the polyline above it")
+                break
+
+    # Names and materials.
+    mats = scene["materials"]
+    seen: set[str] = set()
+    for i, layer in enumerate(sec["layers"]):
+        if layer["name"] in seen:
+            errs.append(f"section.layers[{i}].name = {layer['name']!r}: duplicate layer name")
+        seen.add(layer["name"])
+        if layer["material"] not in mats:
+            errs.append(f"section.layers[{i}].material = {layer['material']!r}: material used but "
+                        f"not defined (defined: {', '.join(sorted(mats))})")
+    need_mech = scene["stages"]["stability"] and scene["stages"].get("stability", True)
+    for name, m in mats.items():
+        h = m["hydraulic"]
+        if not h["theta_r"] < h["theta_s"]:
+            errs.append(f"materials.{name}.hydraulic.theta_r = {h['theta_r']!r}: must be < "
+                        f"theta_s = {h['theta_s']!r}")
+        mech = m.get("mechanical")
+        used = any(layer["material"] == name for layer in sec["layers"])
+        if need_mech and used and mech is None:
+            errs.append(f"materials.{name}.mechanical: missing (required when stages.stability "
+                        "is true)")
+        if mech and mech["dilation_angle"] > mech["friction_angle"]:
+            errs.append(f"materials.{name}.mechanical.dilation_angle = {mech['dilation_angle']!r}: "
+                        f"must be <= friction_angle = {mech['friction_angle']!r}")
+
+    # Boundaries: names, side-specific keys, values, full and single coverage.
+    bnames: set[str] = set()
+    layer_names = {layer["name"] for layer in sec["layers"]}
+    for k, b in enumerate(scene["boundaries"]):
+        where = f"boundaries[{k}]"
+        if b["name"] in bnames:
+            errs.append(f"{where}.name = {b['name']!r}: duplicate boundary name")
+        bnames.add(b["name"])
+        if "x_range" in b:
+            x0, x1 = b["x_range"]
+            if b["side"] not in ("surface", "base"):
+                errs.append(f"{where}.x_range = {b['x_range']!r}: only surface and base segments "
+                            "take an x_range")
+            elif not (xl - tol <= x0 < x1 <= xr + tol):
+                errs.append(f"{where}.x_range = {b['x_range']!r}: must satisfy x_left <= x0 < x1 "
+                            f"<= x_right ({xl}, {xr})")
+        if "layers" in b:
+            if b["side"] not in ("left", "right"):
+                errs.append(f"{where}.layers = {b['layers']!r}: only left and right segments take "
+                            "layers")
+            for ln in b["layers"]:
+                if ln not in layer_names:
+                    errs.append(f"{where}.layers = {b['layers']!r}: unknown layer {ln!r} "
+                                f"(layers: {', '.join(sorted(layer_names))})")
+        c = b["condition"]
+        if c["type"] in ("pressure_head", "total_head") and "value" not in c:
+            errs.append(f"{where}.condition.value: missing (required for type {c['type']}, in m)")
+        if c["type"] == "rainfall" and b["side"] != "surface":
+            errs.append(f"{where}.condition.type = 'rainfall': rainfall falls on the surface "
+                        f"side only (this segment is on side {b['side']!r})")
+    if errs:
+        return errs
+    claimed: set[int] = set()
+    for piece in outer_pieces(scene):
+        owners = segment_of(scene, piece)
+        claimed.update(owners)
+        desc = (f"the {piece.side} piece from ({piece.p0[0]:g}, {piece.p0[1]:g}) to "
+                f"({piece.p1[0]:g}, {piece.p1[1]:g})")
+        if not owners:
+            errs.append(f"boundaries: {desc} has no boundary segment, so no condition; every part "
+                        "of the outer boundary needs exactly one")
+        elif len(owners) > 1:
+            errs.append(f"boundaries: {desc} is claimed by several segments: "
+                        + ", ".join(scene["boundaries"][k]["name"] for k in owners))
+    for k, b in enumerate(scene["boundaries"]):
+        if k not in claimed:
+            errs.append(f"boundaries[{k}].name = {b['name']!r}: this segment covers no part of the "
+                        f"outer boundary (side {b['side']!r}); remove it or fix its side/x_range/"
+                        "layers")
+
+    # Rainfall schedule.
+    prev_end = -math.inf
+    for k, r in enumerate(scene["rainfall"]):
+        if not r["end"] > r["start"]:
+            errs.append(f"rainfall[{k}].end = {r['end']!r}: must be > start = {r['start']!r}")
+        if r["start"] < prev_end:
+            errs.append(f"rainfall[{k}].start = {r['start']!r}: intervals must be sorted and not "
+                        f"overlap (previous interval ends at {prev_end!r})")
+        prev_end = r["end"]
+
+    # Initial state.
+    ini = scene["initial"]
+    if ini["type"] in ("pressure_head", "theta") and "value" not in ini:
+        errs.append(f"initial.value: missing (required for type {ini['type']})")
+    if ini["type"] == "hydrostatic" and "water_table" not in ini:
+        errs.append("initial.water_table: missing (required for type hydrostatic, elevation in m)")
+    if ini["type"] == "theta" and "value" in ini:
+        for i, layer in enumerate(sec["layers"]):
+            m = mats.get(layer["material"])
+            if m is None:
+                continue
+            h = m["hydraulic"]
+            if not h["theta_r"] < ini["value"] <= h["theta_s"]:
+                errs.append(f"initial.value = {ini['value']!r}: must lie in (theta_r, theta_s] = "
+                            f"({h['theta_r']}, {h['theta_s']}] of material {layer['material']!r} "
+                            "(at theta_r the suction is infinite)")
+
+    # Time and sensors.
+    end = scene["time"]["end"]
+    for k, t in enumerate(scene["time"]["output_times"]):
+        if t > end:
+            errs.append(f"time.output_times[{k}] = {t!r}: must be <= time.end = {end!r}")
+    for name, (x, y) in scene["sensors"].items():
+        if not inside(scene, x, y):
+            errs.append(f"sensors.{name} = {[x, y]!r}: outside the section (must lie strictly "
+                        "between x_left and x_right, above the base and below the surface)")
+
+    # Numerics.
+    inf = scene["infiltration"]
+    if not inf["dt_min"] <= inf["dt_initial"] <= inf["dt_max"]:
+        errs.append(f"infiltration.dt_initial = {inf['dt_initial']!r}: must satisfy dt_min <= "
+                    f"dt_initial <= dt_max ({inf['dt_min']}, {inf['dt_max']})")
+    if not inf["iter_low"] < inf["iter_high"] <= inf["max_iterations"]:
+        errs.append(f"infiltration.iter_high = {inf['iter_high']!r}: must satisfy iter_low < "
+                    f"iter_high <= max_iterations ({inf['iter_low']}, {inf['max_iterations']})")
+    return errs
+
+
+def validate_scene(data: Any, source: str = "<scene>") -> dict:
+    """Validate a scene (a parsed YAML mapping), fill defaults, and return it.
+
+    Raises SceneError with one line per problem, each prefixed by ``source``.
+    """
+    if not isinstance(data, dict):
+        raise SceneError(f"{source}: (top level) = {type(data).__name__}: a scene must be a "
+                         "mapping of keys (scene, section, boundaries, materials, ...)")
+    scene = copy.deepcopy(data)
+    lines = _schema_errors(scene, load_schema())
+    if not lines:
+        lines = _semantic_errors(scene)
+    if lines:
+        raise SceneError("\n".join(f"{source}: {line}" for line in lines))
+    return scene
+
+
+def load_scene(path: str | Path) -> dict:
+    """Read, validate and default-fill a scene YAML file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read the scene file ({exc.strerror})") from None
+    try:
+        data = yaml.load(text, Loader=_Loader)
+    except yaml.YAMLError as exc:
+        raise SceneError(f"{path}: not valid YAML: {exc}") from None
+    return validate_scene(data, str(path))
+
+
+def scene_files(config_dir: str | Path = ROOT / "config") -> list[Path]:
+    """Every scene YAML of the project: config.yaml and config/scenes/*.yaml."""
+    config_dir = Path(config_dir)
+    return [config_dir / "config.yaml"] + sorted((config_dir / "scenes").glob("*.yaml"))
+
+
+def load_registry(config_dir: str | Path = ROOT / "config") -> dict[str, dict]:
+    """All project scenes by scene.name; two files with one name are an error."""
+    scenes: dict[str, dict] = {}
+    origin: dict[str, Path] = {}
+    for path in scene_files(config_dir):
+        s = load_scene(path)
+        name = s["scene"]["name"]
+        if name in scenes:
+            raise SceneError(f"{path}: scene.name = {name!r}: already used by {origin[name]}; "
+                             "scene names must be unique")
+        scenes[name] = s
+        origin[name] = path
+    return scenes
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv:
+        print("usage: python -m scripts.scene SCENE.yaml [...]", file=sys.stderr)
+        return 2
+    status = 0
+    for p in argv:
+        try:
+            load_scene(p)
+            print(f"{p}: ok")
+        except SceneError as exc:
+            print(exc, file=sys.stderr)
+            status = 1
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

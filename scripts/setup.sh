@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Install what slidechain needs and is missing; idempotent (seconds when nothing is to do).
+#   1. Debian packages (apt-get, only those not installed);
+#   2. the Python environment .venv from requirements.txt (re-installed when that file changes);
+#   3. the in-repo SPH solver (CMake, build/sph) when sph/ exists.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+APT_PACKAGES=(freefem++ libfreefem++ openfoam libopenfoam g++ cmake ninja-build libgtest-dev
+              python3-venv)
+
+missing=()
+for p in "${APT_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing Debian packages: ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+  echo "setup: creating .venv"
+  "$PY" -m venv .venv
+fi
+stamp=.venv/.requirements.stamp
+if [ ! -f "$stamp" ] || ! cmp -s requirements.txt "$stamp"; then
+  echo "setup: installing Python requirements into .venv"
+  .venv/bin/pip install -q --upgrade pip
+  .venv/bin/pip install -q -r requirements.txt
+  cp requirements.txt "$stamp"
+fi
+
+if [ -f sph/CMakeLists.txt ]; then
+  if [ ! -f build/sph/build.ninja ]; then
+    cmake -S sph -B build/sph -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+  fi
+  cmake --build build/sph -j 2 > build/sph-build.log 2>&1 || { tail -40 build/sph-build.log; exit 1; }
+fi
+echo "setup: ok"

@@ -1,0 +1,166 @@
+"""Scene configuration: every project scene validates; bad input stops with one clean message
+naming the file, the key path, the value and what is allowed, before any solver runs."""
+from __future__ import annotations
+
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from scripts import scene as sc
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT = ROOT / "config" / "config.yaml"
+
+
+@pytest.mark.parametrize("path", sc.scene_files(), ids=lambda p: p.name)
+def test_every_project_scene_validates(path):
+    s = sc.load_scene(path)
+    # defaults are filled for every numerics block
+    assert s["infiltration"]["dt_min"] > 0 and s["stability"]["srf_tolerance"] > 0
+    assert s["mesh"]["algorithm"] in ("frontal_delaunay", "delaunay", "meshadapt")
+
+
+def test_scene_names_are_unique():
+    names = [sc.read_yaml(p)["scene"]["name"] for p in sc.scene_files()]
+    assert len(names) == len(set(names))
+    assert "park" in names and len(names) >= 2
+
+
+def test_scientific_notation_is_read_as_numbers(tmp_path):
+    # PyYAML's YAML 1.1 reads "1.0e7" as a string; scenes must not depend on the sign.
+    raw = sc.read_yaml(DEFAULT)
+    raw["materials"]["sand"]["mechanical"]["youngs_modulus"] = "__E__"
+    text = yaml.safe_dump(raw).replace("__E__", "1.0e7")
+    p = tmp_path / "s.yaml"
+    p.write_text(text)
+    assert sc.load_scene(p)["materials"]["sand"]["mechanical"]["youngs_modulus"] == 1.0e7
+
+
+def _set(d, path, value):
+    *head, last = path
+    for k in head:
+        d = d[k]
+    if value is DELETE:
+        del d[last]
+    else:
+        d[last] = value
+
+
+DELETE = object()
+SAND = ["materials", "sand"]
+BAD = [
+    # (id, [(key path, new value)], expected key path in message, expected words)
+    ("wrong_type", [(SAND + ["hydraulic", "K_s"], "fast")],
+     "materials.sand.hydraulic.K_s = 'fast'", "must be of type number"),
+    ("n_le_1", [(SAND + ["hydraulic", "n"], 1.0)],
+     "materials.sand.hydraulic.n = 1.0", "must be > 1"),
+    ("theta_r_ge_theta_s", [(SAND + ["hydraulic", "theta_r"], 0.4)],
+     "materials.sand.hydraulic.theta_r = 0.4", "must be < theta_s"),
+    ("K_s_zero", [(SAND + ["hydraulic", "K_s"], 0.0)],
+     "materials.sand.hydraulic.K_s = 0.0", "must be > 0"),
+    ("negative_intensity", [(["rainfall", 0, "intensity"], -1e-6)],
+     "rainfall[0].intensity = -1e-06", "must be >= 0"),
+    ("unknown_key", [(SAND + ["hydraulic", "Ks"], 1e-4)],
+     "materials.sand.hydraulic.Ks: unknown key", "allowed keys: K_s"),
+    ("unknown_choice", [(["runout", "rheologies"], ["saturation_power_law", "plastic"])],
+     "runout.rheologies[1] = 'plastic'", "must be one of: saturation_power_law"),
+    ("material_not_defined", [(["section", "layers", 0, "material"], "clay")],
+     "section.layers[0].material = 'clay'", "material used but not defined"),
+    ("open_section", [(["section", "surface"], [[0.0, 0.15], [0.5, 0.15], [1.62, 0.85], [2.3, 0.85]])],
+     "section.surface = ", "the section is open"),
+    ("self_intersecting", [(["section", "surface"], [[0.0, 0.15], [1.7, 0.15], [1.62, 0.85], [2.4, 0.85]])],
+     "section.surface[2] = [1.62, 0.85]", "self-intersecting"),
+    ("overlap", [(["section", "layers", 0, "bottom"], [[0.0, 0.05], [1.0, 0.5], [2.4, 0.05]])],
+     "section.layers[0].bottom = ", "overlaps the layer above at x = 0.5"),
+    ("gap_zero_thickness", [(["section", "layers", 1, "bottom"], [[0.0, 0.0], [1.0, 0.05], [2.4, 0.0]])],
+     "section.layers[1].bottom = ", "has zero thickness"),
+    ("sensor_outside", [(["sensors", "C"], [0.85, 0.5])],
+     "sensors.C = [0.85, 0.5]", "outside the section"),
+    ("uncovered_boundary", [(["boundaries"], "DROP_DRAIN")],
+     "boundaries: the base piece from (0, 0) to (2.4, 0)", "has no boundary segment, so no condition"),
+    ("segment_without_condition", [(["boundaries", 3, "condition"], DELETE)],
+     "boundaries[3].condition: missing", "required key"),
+    ("head_without_value", [(["boundaries", 3, "condition"], {"type": "pressure_head"})],
+     "boundaries[3].condition.value: missing", "required for type pressure_head"),
+    ("rain_overlap", [(["rainfall"], [{"start": 0, "end": 100, "intensity": 1e-6},
+                                       {"start": 50, "end": 200, "intensity": 1e-6}])],
+     "rainfall[1].start = 50", "must be sorted and not overlap"),
+    ("initial_theta_at_residual", [(["initial"], {"type": "theta", "value": 0.05})],
+     "initial.value = 0.05", "must lie in (theta_r, theta_s]"),
+    ("output_after_end", [(["time", "output_times"], [30000.0])],
+     "time.output_times[0] = 30000.0", "must be <= time.end"),
+    ("dilation_gt_friction", [(SAND + ["mechanical", "dilation_angle"], 40.0)],
+     "materials.sand.mechanical.dilation_angle = 40.0", "must be <= friction_angle"),
+]
+
+
+def _bad_scene(mutations):
+    raw = copy.deepcopy(sc.read_yaml(DEFAULT))
+    for path, value in mutations:
+        if value == "DROP_DRAIN":
+            raw["boundaries"] = [b for b in raw["boundaries"] if b["name"] != "drain"]
+        else:
+            _set(raw, path, value)
+    return raw
+
+
+@pytest.mark.parametrize("case", BAD, ids=[c[0] for c in BAD])
+def test_bad_scene_is_rejected_with_a_clear_message(case, tmp_path):
+    _, mutations, where, words = case
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(_bad_scene(mutations), sort_keys=False))
+    with pytest.raises(sc.SceneError) as info:
+        sc.load_scene(p)
+    msg = str(info.value)
+    line = next((l for l in msg.splitlines() if where in l), None)
+    assert line is not None, f"expected {where!r} in:\n{msg}"
+    assert line.startswith(f"{p}: "), line
+    assert words in line, line
+
+
+def test_cli_reports_without_traceback(tmp_path):
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(_bad_scene(BAD[1][1])))
+    r = subprocess.run([sys.executable, "-m", "scripts.scene", str(p)], cwd=ROOT,
+                       capture_output=True, text=True)
+    assert r.returncode == 1
+    assert "Traceback" not in r.stderr
+    assert f"{p}: materials.sand.hydraulic.n = 1.0: must be > 1" in r.stderr
+
+
+def test_unreadable_and_non_mapping_files(tmp_path):
+    with pytest.raises(sc.SceneError, match="cannot read the scene file"):
+        sc.load_scene(tmp_path / "missing.yaml")
+    p = tmp_path / "list.yaml"
+    p.write_text("- 1\n- 2\n")
+    with pytest.raises(sc.SceneError, match="a scene must be a mapping"):
+        sc.load_scene(p)
+
+
+def _snakemake(*args, cwd=ROOT):
+    exe = Path(sys.executable).with_name("snakemake")
+    return subprocess.run([str(exe), *args], cwd=cwd, capture_output=True, text=True)
+
+
+def test_snakemake_plans_the_default_scene():
+    r = _snakemake("-n", "--quiet", "rules")
+    assert r.returncode == 0, r.stderr
+    r = _snakemake("-n", "--forceall")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "mesh_slope" in r.stdout
+    assert "results/park/mesh/mesh.msh" in r.stdout
+
+
+def test_snakemake_stops_on_bad_scene_before_any_rule(tmp_path):
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(_bad_scene(BAD[4][1])))
+    r = _snakemake("-n", "--configfile", str(p))
+    assert r.returncode != 0
+    out = r.stdout + r.stderr
+    assert f"{p}: rainfall[0].intensity = -1e-06: must be >= 0" in out
+    assert "Traceback" not in out
+    assert "mesh_slope" not in r.stdout

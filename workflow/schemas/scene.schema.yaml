@@ -1,0 +1,296 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: slidechain scene
+description: >
+  One 2D landslide scene: a layered section, its materials, boundary conditions, rainfall,
+  initial state, sensors, mesh sizes, output times and the numerical settings of every stage.
+  SI units throughout (m, s, Pa, kg/m3, m/s); angles in degrees. Coordinates: x horizontal,
+  y vertical UP (elevation). Keys without a default are required. Cross-key rules (materials
+  defined, polylines, sensors inside, every boundary piece covered) are checked in
+  scripts/scene.py after this schema.
+type: object
+additionalProperties: false
+required: [scene, section, boundaries, materials, time]
+
+$defs:
+  point:
+    type: array
+    description: "[x, y] in m (y is elevation, up)."
+    items: {type: number, minimum: -1.0e+5, maximum: 1.0e+5}
+    minItems: 2
+    maxItems: 2
+  polyline:
+    type: array
+    description: "Vertices [x, y] (m), left to right, from x_left to x_right."
+    items: {$ref: "#/$defs/point"}
+    minItems: 2
+    maxItems: 10000
+  name:
+    type: string
+    pattern: "^[A-Za-z][A-Za-z0-9_]{0,39}$"
+    description: "Identifier: a letter, then letters, digits or underscores (at most 40)."
+
+properties:
+  scene:
+    type: object
+    additionalProperties: false
+    required: [name]
+    properties:
+      name:
+        type: string
+        pattern: "^[a-z0-9][a-z0-9_-]{0,63}$"
+        description: "Scene name; results go to results/<name>/. Lower case, digits, _ or -."
+      description:
+        type: string
+        default: ""
+        description: "Free text: what this scene is and where its data come from."
+
+  stages:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "Which stages this scene runs. A stage that is off is not planned at all."
+    properties:
+      infiltration: {type: boolean, default: true, description: "Run the Richards infiltration stage."}
+      stability: {type: boolean, default: true, description: "Run strength-reduction stability (needs mechanical properties)."}
+      runout: {type: boolean, default: true, description: "Run propagation when stability finds a failure."}
+
+  section:
+    type: object
+    additionalProperties: false
+    required: [x_left, x_right, surface, layers]
+    description: >
+      Layered 2D section between two vertical sides. The ground surface is a polyline from
+      x_left to x_right; each layer (from the top down) lies between the previous polyline and
+      its own bottom polyline; the last layer's bottom is the base of the section.
+    properties:
+      x_left: {type: number, minimum: -1.0e+5, maximum: 1.0e+5, description: "Left side x (m)."}
+      x_right: {type: number, minimum: -1.0e+5, maximum: 1.0e+5, description: "Right side x (m); > x_left."}
+      surface: {$ref: "#/$defs/polyline"}
+      layers:
+        type: array
+        minItems: 1
+        maxItems: 50
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, material, bottom]
+          properties:
+            name: {$ref: "#/$defs/name"}
+            material: {$ref: "#/$defs/name"}
+            bottom: {$ref: "#/$defs/polyline"}
+            mesh_size:
+              type: number
+              exclusiveMinimum: 0
+              maximum: 1000
+              description: "Element size inside this layer (m); default: mesh.size."
+
+  boundaries:
+    type: array
+    minItems: 1
+    maxItems: 100
+    description: >
+      Named boundary segments with their hydraulic condition. Together they must cover the
+      whole outer boundary exactly once. Mechanical fixity follows from the side: base fixed
+      in x and y, left and right sides on rollers (fixed in x), surface free.
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, side, condition]
+      properties:
+        name: {$ref: "#/$defs/name"}
+        side:
+          type: string
+          enum: [surface, base, left, right]
+          description: "Which part of the outer boundary this segment lies on."
+        x_range:
+          type: array
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+          description: "[x0, x1] (m) for surface/base segments; default: the whole side."
+        layers:
+          type: array
+          items: {$ref: "#/$defs/name"}
+          minItems: 1
+          description: "For left/right segments: the layers whose side it is; default: all."
+        condition:
+          type: object
+          additionalProperties: false
+          required: [type]
+          properties:
+            type:
+              type: string
+              enum: [rainfall, no_flow, pressure_head, total_head, free_drainage, seepage_face]
+              description: >
+                rainfall: flux from the rainfall schedule, switching to psi = 0 (ponding,
+                excess leaves as runoff) when the soil cannot take it; no_flow; pressure_head
+                (psi = value, m); total_head (psi + y = value, m); free_drainage (unit
+                gradient); seepage_face (outflow at psi = 0 where saturated, else no flow).
+            value:
+              type: number
+              minimum: -1.0e+4
+              maximum: 1.0e+4
+              description: "Head (m) for pressure_head / total_head; not used by other types."
+
+  materials:
+    type: object
+    minProperties: 1
+    description: "Materials by name; every layer names one."
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [hydraulic]
+      properties:
+        description: {type: string, default: "", description: "Source of the data."}
+        hydraulic:
+          type: object
+          additionalProperties: false
+          required: [model, K_s, theta_s, theta_r, alpha]
+          properties:
+            model:
+              type: string
+              enum: [van_genuchten, gardner]
+              description: "van_genuchten: van Genuchten-Mualem (paper eqs. 2-5); gardner: exponential K = K_s exp(alpha psi)."
+            K_s: {type: number, exclusiveMinimum: 0, maximum: 100, description: "Saturated hydraulic conductivity (m/s)."}
+            theta_s: {type: number, exclusiveMinimum: 0, maximum: 1, description: "Saturated volumetric water content (-)."}
+            theta_r: {type: number, minimum: 0, exclusiveMaximum: 1, description: "Residual volumetric water content (-); < theta_s."}
+            alpha: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "van Genuchten / Gardner alpha (1/m of pressure head)."}
+            n: {type: number, exclusiveMinimum: 1, maximum: 20, default: 2.0, description: "van Genuchten n (-), > 1; m = 1 - 1/n."}
+            l: {type: number, minimum: -10, maximum: 10, default: 0.5, description: "Mualem pore-connectivity l (-)."}
+            specific_storage: {type: number, minimum: 0, maximum: 1, default: 0.0, description: "Specific storage (1/m) for psi > 0."}
+        mechanical:
+          type: object
+          additionalProperties: false
+          required: [cohesion, friction_angle, dry_density]
+          properties:
+            cohesion: {type: number, minimum: 0, maximum: 1.0e+9, description: "Effective cohesion c' (Pa)."}
+            friction_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, description: "Effective friction angle phi' (degrees)."}
+            dilation_angle: {type: number, minimum: 0, exclusiveMaximum: 90, default: 0.0, description: "Dilation angle (degrees); <= friction angle."}
+            youngs_modulus: {type: number, exclusiveMinimum: 0, maximum: 1.0e+12, default: 1.0e+7, description: "Young's modulus E (Pa)."}
+            poisson_ratio: {type: number, minimum: 0, exclusiveMaximum: 0.5, default: 0.3, description: "Poisson ratio (-)."}
+            dry_density: {type: number, exclusiveMinimum: 0, maximum: 5000, description: "Dry bulk density (kg/m3); unit weight = (dry_density + theta rho_w) g."}
+        grain:
+          type: object
+          additionalProperties: false
+          description: "Grain properties for the flowing mass (rheology, eq. 16)."
+          properties:
+            particle_density: {type: number, exclusiveMinimum: 0, maximum: 10000, default: 2650.0, description: "Grain density rho_p (kg/m3)."}
+            porosity: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.4, description: "Porosity kappa (-) in eq. 16."}
+            diameter: {type: number, exclusiveMinimum: 0, maximum: 1, default: 5.0e-4, description: "Mean grain diameter d_p (m) in the inertial number."}
+
+  rainfall:
+    type: array
+    default: []
+    maxItems: 10000
+    description: "Piecewise-constant rainfall; gaps between intervals have no rain."
+    items:
+      type: object
+      additionalProperties: false
+      required: [start, end, intensity]
+      properties:
+        start: {type: number, minimum: 0, description: "Interval start (s)."}
+        end: {type: number, exclusiveMinimum: 0, description: "Interval end (s); > start."}
+        intensity: {type: number, minimum: 0, maximum: 1.0e-2, description: "Rainfall intensity (m/s); 30 mm/h = 8.333e-6 m/s."}
+
+  initial:
+    type: object
+    additionalProperties: false
+    default: {type: pressure_head, value: -1.0}
+    required: [type]
+    description: "Initial hydraulic state."
+    properties:
+      type:
+        type: string
+        enum: [pressure_head, theta, hydrostatic]
+        description: "pressure_head: uniform psi = value; theta: uniform water content = value (> theta_r in every material); hydrostatic: psi = water_table - y."
+      value: {type: number, minimum: -1.0e+4, maximum: 1.0e+4, description: "psi (m) or theta (-), per type."}
+      water_table: {type: number, minimum: -1.0e+5, maximum: 1.0e+5, description: "Water-table elevation y (m) for type hydrostatic."}
+
+  time:
+    type: object
+    additionalProperties: false
+    required: [end]
+    properties:
+      end: {type: number, exclusiveMinimum: 0, maximum: 3.2e+8, description: "End of the pre-failure simulation (s)."}
+      output_times:
+        type: array
+        default: []
+        items: {type: number, minimum: 0}
+        maxItems: 1000
+        description: "Times (s) at which infiltration fields are written; the end time is always written."
+
+  sensors:
+    type: object
+    default: {}
+    description: "Named sensor points {name: [x, y]} (m), inside the section."
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties: {$ref: "#/$defs/point"}
+
+  mesh:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      size: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 0.05, description: "Global element size (m)."}
+      surface_size: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 0.05, description: "Element size at the ground surface (m)."}
+      surface_band: {type: number, minimum: 0, maximum: 1000, default: 0.0, description: "Depth below the surface (m) over which the size grows from surface_size to size."}
+      algorithm:
+        type: string
+        enum: [frontal_delaunay, delaunay, meshadapt]
+        default: frontal_delaunay
+        description: "gmsh 2D algorithm (fixed, single-threaded: the same scene gives the same mesh)."
+      optimize: {type: boolean, default: true, description: "Run gmsh's Laplacian smoothing passes."}
+
+  infiltration:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "Richards solver numerics (FreeFEM)."
+    properties:
+      dt_initial: {type: number, exclusiveMinimum: 0, default: 1.0, description: "First time step (s)."}
+      dt_min: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Floor of the time step (s); reaching it stops the run with an error."}
+      dt_max: {type: number, exclusiveMinimum: 0, default: 300.0, description: "Ceiling of the time step (s)."}
+      max_iterations: {type: integer, minimum: 2, maximum: 1000, default: 25, description: "Picard iterations before a step is rejected."}
+      tol_head: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Convergence: max |delta psi| (m)."}
+      tol_theta: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Convergence: max water-content residual (-)."}
+      dt_grow: {type: number, minimum: 1, maximum: 10, default: 1.3, description: "dt factor after an easy step."}
+      dt_shrink: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "dt factor after a hard or rejected step."}
+      iter_low: {type: integer, minimum: 1, default: 4, description: "Steps converging in at most this many iterations grow dt."}
+      iter_high: {type: integer, minimum: 1, default: 10, description: "Steps needing more than this many iterations shrink dt."}
+      mass_tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Cumulative relative mass-balance error above which the run fails."}
+
+  stability:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "Strength-reduction (SSR) numerics (FreeFEM)."
+    properties:
+      srf_initial: {type: number, exclusiveMinimum: 0, default: 0.8, description: "First strength reduction factor tried (-)."}
+      srf_step: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Bracketing step in SRF (-)."}
+      srf_tolerance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Bisection stops when the bracket is this narrow (-)."}
+      max_iterations: {type: integer, minimum: 10, maximum: 100000, default: 500, description: "Plastic iterations per SRF; not converging within them means failure."}
+      tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Relative residual-force tolerance of the plastic iterations (-)."}
+      scan_times: {type: integer, minimum: 2, maximum: 1000, default: 8, description: "Infiltration times of the coarse F_S(t) scan."}
+      time_tolerance: {type: number, exclusiveMinimum: 0, default: 60.0, description: "Bisection in time stops when the F_S = 1 crossing is bracketed this tightly (s)."}
+
+  runout:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "Propagation settings (SPH and OpenFOAM)."
+    properties:
+      rheologies:
+        type: array
+        default: [saturation_power_law, bingham]
+        items: {type: string, enum: [saturation_power_law, bingham, mu_i, newtonian]}
+        minItems: 1
+        uniqueItems: true
+        description: "Rheologies to run."
+      particle_spacing: {type: number, exclusiveMinimum: 0, default: 0.01, description: "SPH initial particle spacing (m)."}
+      end_time: {type: number, exclusiveMinimum: 0, default: 5.0, description: "Longest propagation time (s)."}
+      slip_length: {type: number, minimum: 0, default: 0.009, description: "Navier slip length l_s at the bed (m); paper: 0.009."}
+      bingham_yield_stress: {type: number, minimum: 0, default: 100.0, description: "Bingham yield stress tau_y (Pa)."}
+      bingham_viscosity: {type: number, exclusiveMinimum: 0, default: 1.0, description: "Bingham plastic viscosity mu_B (Pa s)."}
+      bingham_M: {type: number, minimum: 1, default: 1.0e+4, description: "Bi-viscous factor M (eq. 17)."}
+      viscosity_cap: {type: number, exclusiveMinimum: 0, default: 1.0e+3, description: "Upper bound of the apparent viscosity (Pa s)."}
