@@ -164,3 +164,52 @@ def test_snakemake_stops_on_bad_scene_before_any_rule(tmp_path):
     assert f"{p}: rainfall[0].intensity = -1e-06: must be >= 0" in out
     assert "Traceback" not in out
     assert "mesh_slope" not in r.stdout
+
+
+def _walk(schema, path="", required=()):
+    """Yield (key path, sub-schema, required?) for every property of the schema."""
+    for key, sub in schema.get("properties", {}).items():
+        yield f"{path}.{key}".lstrip("."), sub, key in required
+        yield from _walk(sub, f"{path}.{key}", sub.get("required", ()))
+    if isinstance(schema.get("additionalProperties"), dict):
+        sub = schema["additionalProperties"]
+        yield from _walk(sub, f"{path}.<name>", sub.get("required", ()))
+    if isinstance(schema.get("items"), dict):
+        sub = schema["items"]
+        yield from _walk(sub, f"{path}[]", sub.get("required", ()))
+
+
+def test_schema_gives_every_key_a_type_bounds_description_and_default():
+    schema = sc.load_schema()
+    problems = []
+
+    def closed(s):
+        return s.get("additionalProperties") is False or "propertyNames" in s
+
+    def check_objects(s, where):
+        if s.get("type") == "object" and "properties" in s and not closed(s):
+            problems.append(f"{where}: object without additionalProperties: false")
+        for k, sub in s.get("properties", {}).items():
+            check_objects(sub, f"{where}.{k}")
+        for k in ("additionalProperties", "items"):
+            if isinstance(s.get(k), dict):
+                check_objects(s[k], f"{where}.{k}")
+
+    check_objects(schema, "(top)")
+    for path, sub, req in _walk(schema, "", schema.get("required", ())):
+        if "$ref" in sub:
+            continue
+        if "type" not in sub:
+            problems.append(f"{path}: no type")
+        if not sub.get("description") and sub.get("type") not in ("object", "array"):
+            problems.append(f"{path}: no description (unit)")
+        if not req and "default" not in sub and not path.endswith(
+                ("x_range", "layers", "mesh_size", "value", "water_table", "mechanical", "grain",
+                 "description")):
+            problems.append(f"{path}: optional key without a default")
+        if sub.get("type") in ("number", "integer"):
+            lo = "minimum" in sub or "exclusiveMinimum" in sub
+            hi = "maximum" in sub or "exclusiveMaximum" in sub
+            if not (lo and hi):
+                problems.append(f"{path}: number without both bounds")
+    assert not problems, "\n".join(problems)

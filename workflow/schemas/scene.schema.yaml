@@ -189,8 +189,8 @@ properties:
       additionalProperties: false
       required: [start, end, intensity]
       properties:
-        start: {type: number, minimum: 0, description: "Interval start (s)."}
-        end: {type: number, exclusiveMinimum: 0, description: "Interval end (s); > start."}
+        start: {type: number, minimum: 0, description: "Interval start (s).", maximum: 3.2e+8}
+        end: {type: number, exclusiveMinimum: 0, description: "Interval end (s); > start.", maximum: 3.2e+8}
         intensity: {type: number, minimum: 0, maximum: 1.0e-2, description: "Rainfall intensity (m/s); 30 mm/h = 8.333e-6 m/s."}
 
   initial:
@@ -248,17 +248,17 @@ properties:
     default: {}
     description: "Richards solver numerics (FreeFEM)."
     properties:
-      dt_initial: {type: number, exclusiveMinimum: 0, default: 1.0, description: "First time step (s)."}
-      dt_min: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Floor of the time step (s); reaching it stops the run with an error."}
-      dt_max: {type: number, exclusiveMinimum: 0, default: 300.0, description: "Ceiling of the time step (s)."}
+      dt_initial: {type: number, exclusiveMinimum: 0, default: 1.0, description: "First time step (s).", maximum: 1.0e+6}
+      dt_min: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Floor of the time step (s); reaching it stops the run with an error.", maximum: 1.0e+6}
+      dt_max: {type: number, exclusiveMinimum: 0, default: 300.0, description: "Ceiling of the time step (s).", maximum: 1.0e+7}
       max_iterations: {type: integer, minimum: 2, maximum: 1000, default: 25, description: "Picard iterations before a step is rejected."}
-      tol_head: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Convergence: max |delta psi| (m)."}
-      tol_theta: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Convergence: max water-content residual (-)."}
+      tol_head: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Convergence: max |delta psi| (m).", maximum: 1.0}
+      tol_theta: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Convergence: max water-content residual (-).", maximum: 1.0}
       dt_grow: {type: number, minimum: 1, maximum: 10, default: 1.3, description: "dt factor after an easy step."}
       dt_shrink: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "dt factor after a hard or rejected step."}
-      iter_low: {type: integer, minimum: 1, default: 4, description: "Steps converging in at most this many iterations grow dt."}
-      iter_high: {type: integer, minimum: 1, default: 10, description: "Steps needing more than this many iterations shrink dt."}
-      mass_tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Cumulative relative mass-balance error above which the run fails."}
+      iter_low: {type: integer, minimum: 1, default: 4, description: "Steps converging in at most this many iterations grow dt.", maximum: 1000}
+      iter_high: {type: integer, minimum: 1, default: 10, description: "Steps needing more than this many iterations shrink dt.", maximum: 1000}
+      mass_tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Cumulative relative mass-balance error above which the run fails.", maximum: 1.0}
 
   stability:
     type: object
@@ -266,13 +266,13 @@ properties:
     default: {}
     description: "Strength-reduction (SSR) numerics (FreeFEM)."
     properties:
-      srf_initial: {type: number, exclusiveMinimum: 0, default: 0.8, description: "First strength reduction factor tried (-)."}
-      srf_step: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Bracketing step in SRF (-)."}
-      srf_tolerance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Bisection stops when the bracket is this narrow (-)."}
+      srf_initial: {type: number, exclusiveMinimum: 0, default: 0.8, description: "First strength reduction factor tried (-).", maximum: 100}
+      srf_step: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Bracketing step in SRF (-).", maximum: 10}
+      srf_tolerance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Bisection stops when the bracket is this narrow (-).", maximum: 1.0}
       max_iterations: {type: integer, minimum: 10, maximum: 100000, default: 500, description: "Plastic iterations per SRF; not converging within them means failure."}
-      tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Relative residual-force tolerance of the plastic iterations (-)."}
+      tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Relative residual-force tolerance of the plastic iterations (-).", maximum: 1.0}
       scan_times: {type: integer, minimum: 2, maximum: 1000, default: 8, description: "Infiltration times of the coarse F_S(t) scan."}
-      time_tolerance: {type: number, exclusiveMinimum: 0, default: 60.0, description: "Bisection in time stops when the F_S = 1 crossing is bracketed this tightly (s)."}
+      time_tolerance: {type: number, exclusiveMinimum: 0, default: 60.0, description: "Bisection in time stops when the F_S = 1 crossing is bracketed this tightly (s).", maximum: 1.0e+6}
 
   runout:
     type: object
@@ -287,10 +287,10 @@ properties:
         minItems: 1
         uniqueItems: true
         description: "Rheologies to run."
-      particle_spacing: {type: number, exclusiveMinimum: 0, default: 0.01, description: "SPH initial particle spacing (m)."}
-      end_time: {type: number, exclusiveMinimum: 0, default: 5.0, description: "Longest propagation time (s)."}
-      slip_length: {type: number, minimum: 0, default: 0.009, description: "Navier slip length l_s at the bed (m); paper: 0.009."}
-      bingham_yield_stress: {type: number, minimum: 0, default: 100.0, description: "Bingham yield stress tau_y (Pa)."}
-      bingham_viscosity: {type: number, exclusiveMinimum: 0, default: 1.0, description: "Bingham plastic viscosity mu_B (Pa s)."}
-      bingham_M: {type: number, minimum: 1, default: 1.0e+4, description: "Bi-viscous factor M (eq. 17)."}
-      viscosity_cap: {type: number, exclusiveMinimum: 0, default: 1.0e+3, description: "Upper bound of the apparent viscosity (Pa s)."}
+      particle_spacing: {type: number, exclusiveMinimum: 0, default: 0.01, description: "SPH initial particle spacing (m).", maximum: 10}
+      end_time: {type: number, exclusiveMinimum: 0, default: 5.0, description: "Longest propagation time (s).", maximum: 1.0e+5}
+      slip_length: {type: number, minimum: 0, default: 0.009, description: "Navier slip length l_s at the bed (m); paper: 0.009.", maximum: 100}
+      bingham_yield_stress: {type: number, minimum: 0, default: 100.0, description: "Bingham yield stress tau_y (Pa).", maximum: 1.0e+8}
+      bingham_viscosity: {type: number, exclusiveMinimum: 0, default: 1.0, description: "Bingham plastic viscosity mu_B (Pa s).", maximum: 1.0e+8}
+      bingham_M: {type: number, minimum: 1, default: 1.0e+4, description: "Bi-viscous factor M (eq. 17).", maximum: 1.0e+8}
+      viscosity_cap: {type: number, exclusiveMinimum: 0, default: 1.0e+3, description: "Upper bound of the apparent viscosity (Pa s).", maximum: 1.0e+9}
