@@ -118,4 +118,4 @@ mesh:
 infiltration: {}
 stability: {}
 runout:
-  rheologies: [saturation_power_law, bingham]
+  rheologies: [saturation_power_law, bingham_biviscous]

@@ -2,7 +2,8 @@
 # Install what slidechain needs and is missing; idempotent (seconds when nothing is to do).
 #   1. Debian packages (apt-get, only those not installed);
 #   2. the Python environment .venv from requirements.txt (re-installed when that file changes);
-#   3. the in-repo SPH solver (CMake, build/sph) when sph/ exists.
+#   3. the in-repo SPH solver (CMake, build/sph) when sph/ exists;
+#   4. the OpenFOAM viscosity library (build/openfoam, scripts/build_openfoam_lib.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -38,5 +39,8 @@ if [ -f sph/CMakeLists.txt ]; then
     cmake -S sph -B build/sph -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
   fi
   cmake --build build/sph -j 2 > build/sph-build.log 2>&1 || { tail -40 build/sph-build.log; exit 1; }
+fi
+if [ -f openfoam_case/viscosity/slidechainRheology.C ]; then
+  bash scripts/build_openfoam_lib.sh
 fi
 echo "setup: ok"

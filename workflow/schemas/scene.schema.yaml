@@ -282,8 +282,8 @@ properties:
     properties:
       rheologies:
         type: array
-        default: [saturation_power_law, bingham]
-        items: {type: string, enum: [saturation_power_law, bingham, mu_i, newtonian]}
+        default: [saturation_power_law, bingham_biviscous]
+        items: {type: string, enum: [saturation_power_law, bingham_biviscous, mu_i, newtonian]}
         minItems: 1
         uniqueItems: true
         description: "Rheologies to run."
