@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.18)
+project(slidechain_sph LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_library(slidechain_sph
+  src/json.cpp
+  src/rheology.cpp
+  src/neighbours.cpp
+  src/case.cpp
+  src/solver.cpp
+  src/output.cpp)
+target_include_directories(slidechain_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(slidechain_sph PUBLIC OpenMP::OpenMP_CXX)
+target_compile_options(slidechain_sph PRIVATE -Wall -Wextra)
+
+add_executable(slidechain-sph app/main.cpp)
+target_link_libraries(slidechain-sph PRIVATE slidechain_sph)
+
+option(SLIDECHAIN_SPH_TESTS "Build the ctest suite (needs GoogleTest)" ON)
+if(SLIDECHAIN_SPH_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  include(GoogleTest)
+  add_library(sph_test_cases STATIC tests/cases.cpp)
+  target_link_libraries(sph_test_cases PUBLIC slidechain_sph)
+  foreach(t kernel neighbours rheology hydrostatic poiseuille dambreak determinism case_errors)
+    add_executable(test_${t} tests/test_${t}.cpp)
+    target_link_libraries(test_${t} PRIVATE sph_test_cases GTest::gtest GTest::gtest_main)
+    gtest_discover_tests(test_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE" DISCOVERY_TIMEOUT 30)
+  endforeach()
+endif()

@@ -1,0 +1,120 @@
+// Weakly compressible SPH solver (2D) of slidechain-sph.
+//  - Wendland C2 kernel, h = h_factor dx, support 2 h (kernel.hpp).
+//  - Continuity equation with delta-SPH density diffusion (Molteni & Colagrossi 2009) whose
+//    hydrostatic part is removed as in Fourtakas et al. (2019, Comput. Fluids 190, 346).
+//  - Tait equation of state p = B ((rho / rho0)^gamma - 1), B = c0^2 rho0 / gamma.
+//  - Dummy-particle walls of Adami, Hu & Adams (2012, J. Comput. Phys. 231, 7057): wall
+//    pressure extrapolated from the fluid with the hydrostatic correction; ghost velocities for
+//    no-slip, free-slip and Navier slip length.
+//  - Viscous term of Morris, Fox & Zhu (1997) with a per-particle apparent viscosity from the
+//    rheology law (rheology.hpp) and the shear rate of the SPH velocity gradient.
+//  - Kick-drift-kick (velocity Verlet) time stepping with one force evaluation per step; the
+//    viscous term either explicit or split off and integrated by backward Euler (matrix-free
+//    Jacobi-preconditioned conjugate gradients), which removes the viscous time-step limit.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "slidechain_sph/case.hpp"
+#include "slidechain_sph/kernel.hpp"
+#include "slidechain_sph/neighbours.hpp"
+
+namespace slidechain::sph {
+
+struct NumericalError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct FluidArrays {
+  std::vector<double> x, y, u, v, rho, p, mu, gd, S, rho0, m, ax, ay, drho;
+  std::vector<double> V, P;  // derived: volume m / rho and p / rho^2 (kept in step with rho)
+  std::vector<int32_t> id;
+  size_t size() const { return x.size(); }
+};
+
+struct WallArrays {
+  std::vector<double> x, y, nx, ny, dist, p, rho, ug, vg;
+  size_t size() const { return x.size(); }
+};
+
+struct RunSummary {
+  long steps = 0;
+  double wall_time_s = 0, t_end = 0;
+  double runout = 0, front_initial = 0, front_final = 0;
+  double ke_final = 0, ke_peak = 0;
+  std::string stop_reason;
+  long cg_iterations = 0;
+};
+
+struct PairF {  // one neighbour of a fluid particle
+  int32_t j;
+  float dx, dy, F;  // r_i - r_j (minimum image) and (dW/dr) / r
+};
+
+class Solver {
+ public:
+  Solver(const Case& c, const InputParticles& in);
+
+  void step();
+  // Runs to end_time (or stop) and writes frames/, series.csv, deposit.csv, metrics.json into
+  // outdir when it is not empty. Throws NumericalError on NaN (after writing metrics.json).
+  RunSummary run(const std::string& outdir, bool progress);
+
+  double time() const { return t_; }
+  long steps() const { return steps_; }
+  double dt_last() const { return dt_; }
+  double kinetic_energy() const;
+  double front() const;       // max x + dx/2 (or min x - dx/2 for front_direction -x)
+  double max_height() const;  // max y + dx/2
+  double c0() const { return c0_; }
+  double h() const { return kernel_.h; }
+  const FluidArrays& fluid() const { return f_; }
+  const WallArrays& walls() const { return w_; }
+  const Case& config() const { return c_; }
+  long cg_iterations() const { return cg_iters_total_; }
+
+ private:
+  void build_neighbours();
+  void wall_velocity(const std::vector<double>& u, const std::vector<double>& v);
+  void continuity_and_shear();
+  void update_state(double dt);
+  void wall_pressure();
+  void momentum(bool with_viscous);
+  void implicit_viscous(double dt);
+  double choose_dt() const;
+  void remove_escaped();
+  void check_finite() const;
+
+  Case c_;
+  WendlandC2 kernel_;
+  double dx_, R_, c0_, eta2_;
+  Grid grid_;
+  CellList fluid_cells_, wall_cells_;
+  FluidArrays f_;
+  WallArrays w_;
+  bool walls_have_normals_ = true;
+  // neighbour lists (fixed capacity per particle)
+  int cap_ff_ = 48, cap_fw_ = 32, cap_wf_ = 48;
+  std::vector<PairF> ff_, fw_, wf_;
+  std::vector<int32_t> nff_, nfw_, nwf_;
+  std::vector<int32_t> active_walls_;
+  std::vector<float> wf_W_;
+  std::vector<char> wall_flag_;
+  std::vector<double> kff_, kfw_;  // implicit viscous pair coefficients
+  double t_ = 0, dt_ = 0;
+  long steps_ = 0, removed_ = 0;
+  long cg_iters_total_ = 0;
+  bool initialised_ = false;
+  std::vector<double> tmp_;
+  std::vector<std::vector<double>> scratch_;
+  std::vector<int32_t> perm_tmp_;
+
+ public:
+  long removed() const { return removed_; }
+};
+
+// Deterministic sum independent of the thread count: fixed blocks summed in order.
+double block_sum(size_t n, const double* a);
+
+}  // namespace slidechain::sph

@@ -1,0 +1,178 @@
+"""SPH stage (sph/, C++): the ctest suite, the C++ rheology against scripts/rheology.py, the
+CLI's determinism and its error messages.
+
+- ctest: kernel, neighbour search, hydrostatic tank, Poiseuille (Newtonian, Bingham), dam break,
+  rheology, determinism (tolerances are stated in each sph/tests/test_*.cpp).
+- Rheology: ``slidechain-sph rheology`` evaluates the library's laws at a table of
+  (S, gamma_dot, pressure) points; they must equal the Python reference to 1e-10 relative
+  (both are the same closed-form expressions in double precision).
+- Determinism: the same case run twice gives a byte-identical series.csv.
+
+Needs cmake, ninja and a C++ compiler: skipped when missing, failed under CI=true.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import IN_CI, ROOT, require
+from scripts import rheology as rh
+
+BUILD = ROOT / "build" / "sph"
+BINARY = BUILD / "slidechain-sph"
+
+
+@pytest.fixture(scope="module")
+def sph_build() -> Path:
+    """Configure and build sph/ out of tree (build/sph), as the Makefile does."""
+    require("cmake")
+    require("ninja")
+    require("c++")
+    env = {**os.environ, "OMP_NUM_THREADS": os.environ.get("OMP_NUM_THREADS", "2")}
+    if not (BUILD / "build.ninja").exists():
+        subprocess.run(["cmake", "-S", str(ROOT / "sph"), "-B", str(BUILD), "-DCMAKE_BUILD_TYPE=Release",
+                        "-G", "Ninja"], check=True, env=env)
+    r = subprocess.run(["cmake", "--build", str(BUILD)], capture_output=True, text=True, env=env)
+    if r.returncode != 0:
+        pytest.fail(f"sph build failed:\n{r.stdout[-4000:]}\n{r.stderr[-4000:]}")
+    assert BINARY.exists()
+    return BUILD
+
+
+def test_ctest_suite_passes(sph_build: Path) -> None:
+    env = {**os.environ, "OMP_NUM_THREADS": os.environ.get("OMP_NUM_THREADS", "2")}
+    r = subprocess.run(["ctest", "--test-dir", str(sph_build), "--output-on-failure"], capture_output=True,
+                       text=True, env=env, timeout=900)
+    assert r.returncode == 0, r.stdout[-6000:] + r.stderr[-2000:]
+
+
+LAW_COEFFS = {
+    "newtonian": {"mu": 0.01, "mu_max": 1e3},
+    "bingham_biviscous": {"mu_B": 2.0, "tau_y": 50.0, "M": 1e4, "mu_max": 1e6, "gamma_dot_min": 1e-6},
+    "saturation_power_law": {"d_p": 2.5e-3, "rho_p": 2625.0, "p_min": 25.0, "mu_max": 800.0},
+    "mu_i": {"d_p": 2.5e-3, "rho_p": 2625.0, "p_min": 25.0, "mu_s": 0.32, "mu_2": 0.6, "I0": 0.4,
+             "mu_max": 5e3},
+}
+S_VALUES = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.32, 0.342, 0.5, 1.0]
+GD_VALUES = [0.0, 1e-7, 1e-3, 0.1, 1.0, 10.0, 300.0]
+P_VALUES = [-500.0, 0.0, 10.0, 100.0, 2e3, 5e4]
+
+
+@pytest.mark.parametrize("law", sorted(LAW_COEFFS))
+def test_rheology_matches_python_reference(sph_build: Path, tmp_path: Path, law: str) -> None:
+    coeffs = LAW_COEFFS[law]
+    case = {"dx": 0.01, "end_time": 1.0, "rheology": law, "rheology_coeffs": coeffs,
+            "density": {"model": "bulk_eq16", "rho_p": 2625.0, "rho_water": 1000.0, "porosity": 0.4}}
+    (tmp_path / "case.json").write_text(json.dumps(case))
+    pts = np.array([(s, g, p) for s in S_VALUES for g in GD_VALUES for p in P_VALUES])
+    with open(tmp_path / "points.csv", "w") as f:
+        f.write("S,gamma_dot,pressure\n")
+        for s, g, p in pts:
+            f.write(f"{float(s)!r},{float(g)!r},{float(p)!r}\n")
+    r = subprocess.run([str(BINARY), "rheology", str(tmp_path / "case.json"), str(tmp_path / "points.csv")],
+                       capture_output=True, text=True, check=True)
+    rows = list(csv.DictReader(io.StringIO(r.stdout)))
+    assert len(rows) == len(pts)
+    mu_cpp = np.array([float(row["mu"]) for row in rows])
+    rho_cpp = np.array([float(row["bulk_density"]) for row in rows])
+    mu_py = rh.apparent_viscosity(law, pts[:, 1], pts[:, 2], pts[:, 0], coeffs)
+    np.testing.assert_allclose(mu_cpp, mu_py, rtol=1e-10, atol=0)
+    np.testing.assert_allclose(rho_cpp, rh.bulk_density(pts[:, 0], 0.4, 2625.0, 1000.0), rtol=1e-12)
+    assert np.all(mu_cpp <= coeffs["mu_max"])
+
+
+def _dam_break_case(d: Path, dx: float = 0.1, end_time: float = 0.12) -> Path:
+    d.mkdir(parents=True, exist_ok=True)
+    with open(d / "particles.csv", "w") as f:
+        f.write("x,y,S\n")
+        for j in range(round(2.0 / dx)):
+            for i in range(round(1.0 / dx)):
+                f.write(f"{(i + 0.5) * dx!r},{(j + 0.5) * dx!r},0.3\n")
+    case = {"dx": dx, "end_time": end_time, "rheology": "saturation_power_law",
+            "rheology_coeffs": {"d_p": 2.5e-3, "rho_p": 2625.0, "mu_max": 50.0},
+            "density": {"model": "bulk_eq16", "rho_p": 2625.0, "rho_water": 1000.0, "porosity": 0.4},
+            "walls": {"boundary": "navier_slip", "slip_length": 0.009,
+                      "polylines": [[[0, 4], [0, 0], [4, 0], [4, 4]]]},
+            "output": {"frame_interval": 0.05, "series_interval": 0.005},
+            "particles": "particles.csv"}
+    (d / "case.json").write_text(json.dumps(case, indent=1))
+    return d / "case.json"
+
+
+def test_same_input_gives_identical_series(sph_build: Path, tmp_path: Path) -> None:
+    case = _dam_break_case(tmp_path / "case")
+    outs = []
+    for k in range(2):
+        out = tmp_path / f"run{k}"
+        subprocess.run([str(BINARY), "run", str(case), "--out", str(out), "--quiet"], check=True)
+        outs.append(out)
+    a = (outs[0] / "series.csv").read_bytes()
+    assert len(a.splitlines()) > 10
+    assert a == (outs[1] / "series.csv").read_bytes()
+    m = json.loads((outs[0] / "metrics.json").read_text())
+    assert m["stop_reason"] == "end_time" and m["particles"] == 200
+    assert len(list((outs[0] / "frames").glob("*.vtu"))) >= 3
+    header = (outs[0] / "series.csv").read_text().splitlines()[0]
+    assert header == "t,kinetic_energy,front,max_height,dt"
+
+
+@pytest.mark.parametrize("edit,needle", [
+    ({"rheology": "honey"}, "key 'rheology' = 'honey'"),
+    ({"dx": -0.1}, "key 'dx' = -0.1"),
+    ({"walls": {"boundary": "sticky"}}, "key 'walls.boundary' = 'sticky'"),
+    ({"end_time": None}, "key 'end_time' is missing"),
+])
+def test_bad_input_gives_one_line_error(sph_build: Path, tmp_path: Path, edit: dict, needle: str) -> None:
+    case_path = _dam_break_case(tmp_path)
+    case = json.loads(case_path.read_text())
+    for k, v in edit.items():
+        if v is None:
+            case.pop(k)
+        else:
+            case[k] = v
+    case_path.write_text(json.dumps(case))
+    r = subprocess.run([str(BINARY), "run", str(case_path), "--out", str(tmp_path / "out")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert needle in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_slope_example_runs_on_a_terrain_polyline(sph_build: Path, tmp_path: Path) -> None:
+    """The workflow's input shape: terrain polyline file + failed-mass particles with S."""
+    src = ROOT / "sph" / "cases" / "slope"
+    for name in ("terrain.csv", "particles.csv"):
+        (tmp_path / name).write_bytes((src / name).read_bytes())
+    case = json.loads((src / "case.json").read_text())
+    case["end_time"] = 0.3
+    case["output"]["frame_interval"] = 0.1
+    (tmp_path / "case.json").write_text(json.dumps(case))
+    out = tmp_path / "out"
+    r = subprocess.run([str(BINARY), "run", str(tmp_path / "case.json"), "--out", str(out)], capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+    assert "slidechain-sph: done" in r.stderr
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["particles"] > 200 and m["wall_particles"] > 300 and m["runout"] > 0
+    deposit = np.genfromtxt(out / "deposit.csv", delimiter=",", names=True)
+    assert np.all(deposit["thickness"] > 0) and deposit["count"].sum() == m["particles"]
+    series = np.genfromtxt(out / "series.csv", delimiter=",", names=True)
+    assert np.all(np.isfinite(series["kinetic_energy"])) and series["t"][-1] == pytest.approx(0.3)
+    meshio = pytest.importorskip("meshio")
+    frames = sorted((out / "frames").glob("*.vtu"))
+    assert len(frames) == 4
+    mesh = meshio.read(frames[-1])
+    assert mesh.points.shape == (m["particles"], 3)
+    for name in ("velocity", "pressure", "S", "viscosity"):
+        assert name in mesh.point_data
+    assert mesh.cells[0].type == "vertex"
+    s = mesh.point_data["S"]
+    assert set(np.round(s, 6)) <= {0.25, 0.36}
+    assert np.all(mesh.point_data["viscosity"] <= case["rheology_coeffs"]["mu_max"])
