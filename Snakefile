@@ -40,6 +40,8 @@ def scene_of(wildcards):
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/mesh.smk"
+include: "workflow/rules/infiltration.smk"
+include: "workflow/rules/stability.smk"
 
 
 rule all:

@@ -116,6 +116,12 @@ mesh:
   algorithm: frontal_delaunay
 
 infiltration: {}
-stability: {}
+stability:
+  # Seed paper, section 3.2: failure 140 min after rain onset in Park's experiment, 130 min in
+  # Park's numerics, 145 min in the seed paper (F_S < 1 at t = 325 min); rain starts at 180 min.
+  reported_failures:
+    - {label: "experiment (Park)", time: 19200.0}
+    - {label: "Park's numerics", time: 18600.0}
+    - {label: "seed paper", time: 19500.0}
 runout:
   rheologies: [saturation_power_law, bingham_biviscous]

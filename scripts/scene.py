@@ -354,7 +354,7 @@ def _semantic_errors(scene: dict) -> list[str]:
                     errs.append(f"{where}.layers = {b['layers']!r}: unknown layer {ln!r} "
                                 f"(layers: {', '.join(sorted(layer_names))})")
         c = b["condition"]
-        if c["type"] in ("pressure_head", "total_head") and "value" not in c:
+        if c["type"] in ("pressure_head", "total_head") and "value" not in c and "profile" not in c:
             errs.append(f"{where}.condition.value: missing (required for type {c['type']}, in m)")
         if c["type"] == "rainfall" and b["side"] != "surface":
             errs.append(f"{where}.condition.type = 'rainfall': rainfall falls on the surface "
@@ -441,6 +441,9 @@ def validate_scene(data: Any, source: str = "<scene>") -> dict:
         lines = _semantic_errors(scene)
     if lines:
         raise SceneError("\n".join(f"{source}: {line}" for line in lines))
+    # The end of the simulated period is always an output time.
+    t = scene["time"]
+    t["output_times"] = sorted(set(t["output_times"]) | {t["end"]})
     return scene
 
 

@@ -204,7 +204,7 @@ def test_schema_gives_every_key_a_type_bounds_description_and_default():
         if not sub.get("description") and sub.get("type") not in ("object", "array"):
             problems.append(f"{path}: no description (unit)")
         if not req and "default" not in sub and not path.endswith(
-                ("x_range", "layers", "mesh_size", "value", "water_table", "mechanical", "grain",
+                ("x_range", "layers", "mesh_size", "value", "profile", "water_table", "mechanical", "grain",
                  "description")):
             problems.append(f"{path}: optional key without a default")
         if sub.get("type") in ("number", "integer"):

@@ -3,8 +3,16 @@ import json
 
 
 def targets(scene, scenes):
-    """Everything `snakemake -j2` builds: the chosen scene's chain, and every scene's mesh."""
+    """Everything `snakemake -j2` builds: the chosen scene's chain (the stages it turns on),
+    and every shipped scene's mesh (a second each: a check that each scene still meshes)."""
+    stages = scenes[scene]["stages"]
     out = [f"results/{scene}/mesh/summary.json", f"results/{scene}/report/mesh.png"]
+    if stages["infiltration"]:
+        out += [f"results/{scene}/infiltration/summary.json",
+                f"results/{scene}/report/theta_contours.png"]
+    if stages["stability"]:
+        out += ([f"results/{scene}/stability/failure.json", f"results/{scene}/report/fs_vs_time.png"]
+                if stages["infiltration"] else [f"results/{scene}/stability/dry/summary.json"])
     out += [f"results/{name}/mesh/summary.json" for name in sorted(scenes)]
     return sorted(set(out))
 

@@ -131,6 +131,18 @@ properties:
               minimum: -1.0e+4
               maximum: 1.0e+4
               description: "Head (m) for pressure_head / total_head; not used by other types."
+            profile:
+              type: object
+              additionalProperties: false
+              required: [axis, points]
+              description: "Piecewise-linear head along the segment instead of a constant value (pressure_head / total_head)."
+              properties:
+                axis: {type: string, enum: [x, y], description: "Coordinate the profile is given against."}
+                points:
+                  type: array
+                  minItems: 2
+                  description: "[[coordinate (m), head (m)], ...] with increasing coordinates."
+                  items: {$ref: "#/$defs/point"}
 
   materials:
     type: object
@@ -250,15 +262,21 @@ properties:
     properties:
       dt_initial: {type: number, exclusiveMinimum: 0, default: 1.0, description: "First time step (s).", maximum: 1.0e+6}
       dt_min: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Floor of the time step (s); reaching it stops the run with an error.", maximum: 1.0e+6}
-      dt_max: {type: number, exclusiveMinimum: 0, default: 300.0, description: "Ceiling of the time step (s).", maximum: 1.0e+7}
-      max_iterations: {type: integer, minimum: 2, maximum: 1000, default: 25, description: "Picard iterations before a step is rejected."}
-      tol_head: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Convergence: max |delta psi| (m).", maximum: 1.0}
-      tol_theta: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Convergence: max water-content residual (-).", maximum: 1.0}
+      dt_max: {type: number, exclusiveMinimum: 0, default: 60.0, description: "Ceiling of the time step (s).", maximum: 1.0e+7}
+      max_iterations: {type: integer, minimum: 2, maximum: 1000, default: 20, description: "Picard iterations before a step is rejected."}
+      tol_head: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: "Convergence: max |delta psi| (m).", maximum: 1.0}
+      tol_theta: {type: number, exclusiveMinimum: 0, default: 1.0e-9, description: "Convergence: max water-content residual (-).", maximum: 1.0}
       dt_grow: {type: number, minimum: 1, maximum: 10, default: 1.3, description: "dt factor after an easy step."}
       dt_shrink: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "dt factor after a hard or rejected step."}
-      iter_low: {type: integer, minimum: 1, default: 4, description: "Steps converging in at most this many iterations grow dt.", maximum: 1000}
+      iter_low: {type: integer, minimum: 1, default: 5, description: "Steps converging in at most this many iterations grow dt.", maximum: 1000}
       iter_high: {type: integer, minimum: 1, default: 10, description: "Steps needing more than this many iterations shrink dt.", maximum: 1000}
       mass_tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-6, description: "Cumulative relative mass-balance error above which the run fails.", maximum: 1.0}
+      ponding: {type: boolean, default: true, description: "Rainfall switches to psi = 0 when the soil cannot take it (the excess is runoff)."}
+      element:
+        type: string
+        enum: [P1]
+        default: P1
+        description: "Finite element of the Richards solver (P1 Lagrange, lumped storage)."
 
   stability:
     type: object
@@ -269,10 +287,28 @@ properties:
       srf_initial: {type: number, exclusiveMinimum: 0, default: 0.8, description: "First strength reduction factor tried (-).", maximum: 100}
       srf_step: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Bracketing step in SRF (-).", maximum: 10}
       srf_tolerance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Bisection stops when the bracket is this narrow (-).", maximum: 1.0}
-      max_iterations: {type: integer, minimum: 10, maximum: 100000, default: 500, description: "Plastic iterations per SRF; not converging within them means failure."}
-      tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Relative residual-force tolerance of the plastic iterations (-).", maximum: 1.0}
+      max_iterations: {type: integer, minimum: 10, maximum: 100000, default: 500, description: "Plastic iterations per SRF; not converging within them means failure (printed with every F_S)."}
+      tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-4, description: "Convergence: max|dU| / max|U| per iteration (-) (Griffiths & Lane's criterion).", maximum: 1.0}
+      residual_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 1.0e-2, description: "Convergence also needs ||R|| / ||F|| below this (-)."}
+      srf_min: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.2, description: "Below this SRF the slope is reported unstable as built (-)."}
+      srf_max: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 10.0, description: "Above this SRF the search stops: no failure found (-)."}
+      predict_window: {type: integer, minimum: 0, maximum: 1000, default: 0, description: "Iterations of the early non-convergence prediction; 0 = off (faster, lower F_S)."}
       scan_times: {type: integer, minimum: 2, maximum: 1000, default: 8, description: "Infiltration times of the coarse F_S(t) scan."}
       time_tolerance: {type: number, exclusiveMinimum: 0, default: 60.0, description: "Bisection in time stops when the F_S = 1 crossing is bracketed this tightly (s).", maximum: 1.0e+6}
+      field_interval: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 600.0, description: "Spacing (s) of the infiltration snapshots from which F_S(t) is evaluated (linear in time between them)."}
+      state_tolerance: {type: number, minimum: 0, maximum: 1.0, default: 1.0e-3, description: "A time whose unit weight and pore pressure differ from an analysed time by less than this (relative, max norm) reuses its F_S."}
+      reported_failures:
+        type: array
+        default: []
+        maxItems: 20
+        description: "Published failure times to mark on the F_S(t) figure and compare with."
+        items:
+          type: object
+          additionalProperties: false
+          required: [label, time]
+          properties:
+            label: {type: string, description: "Who reported it (e.g. experiment)."}
+            time: {type: number, minimum: 0, maximum: 3.2e+8, description: "Failure time (s, same clock as the rainfall)."}
 
   runout:
     type: object

@@ -1,0 +1,200 @@
+"""Stability stage of a wet scene: F_S(t) from the infiltration snapshots, the failure time.
+
+Inputs: ``scene.json``, the mesh folder, the infiltration folder (``fields_<t>.vtu`` written at
+the times of scripts/infiltration_run.snapshot_times), an output folder. Method:
+- the fields (psi, theta) at any time are interpolated linearly in time between the two
+  nearest snapshots; the SSR field file follows (unit weight (rho_d + theta rho_w) g and
+  effective pore pressure chi gamma_w psi, chi = S_e: scripts/stability_input.py);
+- the times analysed are chosen by scripts/fs_schedule.py (t = 0, coarse scan over the rain,
+  bisection in time to ``stability.time_tolerance``; unchanged states reuse their F_S);
+- each analysed time runs one SSR search (FreeFEM) and the Bishop cross-check, in
+  ``ssr_<t>/`` (curve.csv = displacement against SRF, summary.json, mechanism.vtu).
+
+Outputs: ``fs_vs_time.csv`` (t, F_S, Bishop F, computed, wall s), ``schedule.json`` (status,
+failure time, bracket, the criterion printed with every F_S), ``failure.json`` (at failure:
+the slip polyline, failed polygon, area, S statistics, pore pressure, from
+scripts/failure_surface.py, with ``failed_mass.vtu``; otherwise the status and its message),
+and ``status`` one of
+``failed``, ``stable`` (no failure within the simulated period) or ``unstable_initially``
+(the slope fails before any rain: the run stops with exit status 1 and says so).
+
+Entry: ``python -m scripts.fs_time SCENE_JSON MESH_DIR INFIL_DIR OUTDIR``.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from scripts import fs_schedule
+from scripts import stability as st
+from scripts import stability_input as si
+
+
+class Snapshots:
+    """Infiltration fields on the mesh vertices at the written times, interpolated in time."""
+
+    def __init__(self, infil: Path):
+        import meshio
+
+        self.times: list[float] = []
+        self.files: list[Path] = []
+        for p in infil.glob("fields_*.vtu"):
+            try:
+                t = float(p.stem.split("_", 1)[1])
+            except ValueError:
+                continue
+            self.times.append(t)
+            self.files.append(p)
+        order = np.argsort(self.times)
+        self.times = [self.times[i] for i in order]
+        self.files = [self.files[i] for i in order]
+        if not self.times:
+            raise FileNotFoundError(f"{infil}: no fields_<t>.vtu snapshots")
+        self._cache: dict[int, dict[str, np.ndarray]] = {}
+        self._meshio = meshio
+
+    def _load(self, k: int) -> dict[str, np.ndarray]:
+        if k not in self._cache:
+            m = self._meshio.read(self.files[k])
+            self._cache[k] = {n: np.asarray(m.point_data[n], float).reshape(-1)
+                              for n in ("psi", "theta", "S")}
+        return self._cache[k]
+
+    def at(self, t: float) -> dict[str, np.ndarray]:
+        """psi, theta, S at time t (linear between snapshots, clamped to the written range)."""
+        ts = self.times
+        if t <= ts[0]:
+            return self._load(0)
+        if t >= ts[-1]:
+            return self._load(len(ts) - 1)
+        k = int(np.searchsorted(ts, t)) - 1
+        w = (t - ts[k]) / (ts[k + 1] - ts[k])
+        a, b = self._load(k), self._load(k + 1)
+        return {n: (1 - w) * a[n] + w * b[n] for n in a}
+
+
+def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
+    outdir.mkdir(parents=True, exist_ok=True)
+    snaps = Snapshots(infil)
+    tags = json.loads((mesh_dir / "tags.json").read_text())
+    numerics = scene["stability"]
+    rows: dict[float, dict] = {}
+
+    def label(t: float) -> str:
+        return f"{t:.0f}"
+
+    fields: dict[float, Path] = {}
+
+    def field_file(t: float) -> Path:
+        if t not in fields:
+            f = snaps.at(t)
+            d = outdir / f"ssr_{label(t)}"
+            d.mkdir(parents=True, exist_ok=True)
+            fields[t] = si.wet_field(scene, tags, mesh_dir / "mesh.msh", d / "field.txt",
+                                     f["psi"], f["theta"])
+        return fields[t]
+
+    def state(t: float) -> np.ndarray:
+        data = np.loadtxt(field_file(t), skiprows=1)
+        return np.concatenate([data[:, 2], data[:, 3]])
+
+    def evaluate(t: float) -> float:
+        d = outdir / f"ssr_{label(t)}"
+        t0 = time.perf_counter()
+        summary = st.analyse(scene, mesh_dir, d, numerics, field_file(t), log=d / "ssr.log")
+        wall = time.perf_counter() - t0
+        print(f"t = {t:.0f} s: {st.format_fs(summary)}", flush=True)
+        rows[t] = {"bishop": summary.get("bishop", {}).get("factor_of_safety", float("nan")),
+                   "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"]}
+        # Searches that leave the SRF range report its bound: below srf_min (< 1, failed) or
+        # above srf_max (> 1, stable); the status column says which.
+        if summary["status"] == "unstable_below_srfmin":
+            return float(numerics["srf_min"])
+        if summary["status"] == "no_failure_below_srfmax":
+            return float(numerics["srf_max"])
+        if summary["status"] != "ok":
+            raise RuntimeError(f"SSR at t = {t:.0f} s ended with status {summary['status']}; "
+                               f"see {d / 'ssr.log'}")
+        return summary["factor_of_safety"]
+
+    rain = [r["start"] for r in scene["rainfall"] if r["intensity"] > 0]
+    t_end = scene["time"]["end"]
+    t_rain = min(rain) if rain else 0.0
+    sched = fs_schedule.schedule(evaluate, 0.0, min(t_rain, t_end), t_end,
+                                 numerics["scan_times"], numerics["time_tolerance"],
+                                 state=state, state_rtol=numerics["state_tolerance"])
+    with open(outdir / "fs_vs_time.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["t_s", "t_min", "fs_ssr", "fs_bishop", "ssr_status", "computed", "wall_s"])
+        for r in sched.table():
+            extra = rows.get(r["t"], {})
+            w.writerow([r["t"], r["t"] / 60.0, r["fs"], extra.get("bishop", ""),
+                        extra.get("status", "reused"), int(r["computed"]), extra.get("wall_s", "")])
+    result = {
+        "status": sched.status,
+        "failure_time_s": sched.failure_time,
+        "bracket_s": sched.bracket,
+        "rain_onset_s": t_rain if rain else None,
+        "ssr_runs": int(sum(sched.computed)),
+        "reused": int(len(sched.computed) - sum(sched.computed)),
+        "criterion": next(iter(rows.values()))["criterion"] if rows else None,
+        "wall_s": float(sum(r["wall_s"] for r in rows.values())),
+        "failure_dir": None if sched.failure_time is None else f"ssr_{label(sched.failure_time)}",
+    }
+    if sched.status == "stable":
+        result["message"] = "no failure within the simulated period"
+    elif sched.status == "unstable_initially":
+        result["message"] = ("the slope is unstable before any rain (F_S < 1 at t = 0): check the "
+                             "geometry and the strength parameters")
+    (outdir / "schedule.json").write_text(json.dumps(result, indent=2) + "\n")
+    failure = outdir / "failure.json"
+    if sched.status == "failed":
+        from scripts import failure_surface as fsu
+
+        t_f = sched.failure_time
+        d = outdir / f"ssr_{label(t_f)}"
+        ssr = json.loads((d / "summary.json").read_text())
+        f = snaps.at(t_f)
+        rec = fsu.analyse_failure(d / "mechanism.vtu", mesh_dir / "mesh.msh",
+                                  np.asarray(scene["section"]["surface"], float), outdir,
+                                  psi=f["psi"], theta=f["theta"], S=f["S"], time=t_f,
+                                  fs=sched.fs[sched.times.index(t_f)],
+                                  srf_failed=ssr.get("srf_first_failed"))
+        rec["status"] = "failed"
+        rec["rain_onset_s"] = result["rain_onset_s"]
+        failure.write_text(json.dumps(rec, indent=2) + "\n")
+    else:
+        (outdir / "failed_mass.vtu").unlink(missing_ok=True)
+        failure.write_text(json.dumps({"status": sched.status, "message": result["message"],
+                                       "time": sched.failure_time}, indent=2) + "\n")
+    return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 4:
+        print("usage: python -m scripts.fs_time SCENE_JSON MESH_DIR INFIL_DIR OUTDIR",
+              file=sys.stderr)
+        return 2
+    scene = json.loads(Path(argv[0]).read_text())
+    try:
+        res = run(scene, Path(argv[1]), Path(argv[2]), Path(argv[3]))
+    except (RuntimeError, FileNotFoundError, ValueError) as exc:
+        print(f"stability: {exc}", file=sys.stderr)
+        return 1
+    print(f"stability: {res['status']}"
+          + (f", failure at t = {res['failure_time_s']:.0f} s" if res["failure_time_s"] else "")
+          + f" ({res['ssr_runs']} SSR runs, {res['reused']} reused, {res['wall_s']:.0f} s)")
+    if res["status"] == "unstable_initially":
+        print(f"stability: {res['message']}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,199 @@
+"""Infiltration figures and the wetting-front check (reads results files only).
+
+Inputs: ``scene.json``, the infiltration folder (``fields_<t>.vtu``, ``sensors.csv``,
+``summary.json``). Outputs (into the report folder):
+- ``theta_contours.png``: theta over the section at the scene's output times (the seed paper's
+  Figure 5 for the Park scene: 180, 220, 260, 300 min);
+- ``sensors.png``: theta and suction (kPa) against time at every sensor (Figures 6-7 show C);
+- ``front_speed.json``: the wetting-front depth below the crest against time and its speed,
+  beside the kinematic estimate q / (theta_behind - theta_0), with theta_behind the water
+  content at which K(theta) = q (unit-gradient flow behind a sharp front).
+
+Entry: ``python -m scripts.plot_infiltration SCENE_JSON INFIL_DIR REPORT_DIR``.
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from scripts import scene as sc
+from scripts.plotstyle import use
+
+RHO_W_G_KPA = 9.81  # kPa per m of head
+
+
+def vg_theta_k(h: dict, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """theta(psi) and K(psi) of a van Genuchten-Mualem or Gardner material (psi < 0)."""
+    psi = np.minimum(np.asarray(psi, dtype=float), 0.0)
+    if h["model"] == "gardner":
+        se = np.exp(h["alpha"] * psi)
+        return h["theta_r"] + (h["theta_s"] - h["theta_r"]) * se, h["K_s"] * se
+    n = h["n"]
+    m = 1.0 - 1.0 / n
+    x = (h["alpha"] * np.abs(psi)) ** n
+    se = (1.0 + x) ** (-m)
+    # 1 - Se^(1/m) = x / (1 + x) exactly
+    k = h["K_s"] * se ** h["l"] * (1.0 - (x / (1.0 + x)) ** m) ** 2
+    return h["theta_r"] + (h["theta_s"] - h["theta_r"]) * se, k
+
+
+def theta_behind_front(h: dict, q: float) -> float:
+    """Water content at which K = q (bisection on log suction)."""
+    if q >= h["K_s"]:
+        return h["theta_s"]
+    lo, hi = -1e4, -1e-8  # psi bounds (m)
+    for _ in range(200):
+        mid = -np.sqrt(lo * hi)  # geometric mean of suctions
+        _, k = vg_theta_k(h, np.array([mid]))
+        if k[0] > q:
+            hi = mid
+        else:
+            lo = mid
+    return float(vg_theta_k(h, np.array([hi]))[0][0])
+
+
+def read_fields(path: Path):
+    """(points, triangles, point data) of a fields_<t>.vtu, boundary lines dropped."""
+    import meshio
+
+    m = meshio.read(path)
+    data = {k: (v[:, 0] if v.ndim == 2 and v.shape[1] == 1 else v) for k, v in m.point_data.items()}
+    return m.points[:, :2], m.get_cells_type("triangle"), data
+
+
+def output_files(infil: Path) -> list[tuple[float, Path]]:
+    out = []
+    for p in infil.glob("fields_*.vtu"):
+        try:
+            out.append((float(p.stem.split("_", 1)[1]), p))
+        except ValueError:
+            continue
+    return sorted(out)
+
+
+def front_depth(scene: dict, pts, tri, theta, x: float, theta_mid: float) -> float:
+    """Depth below the surface at abscissa x where theta first falls below theta_mid."""
+    import matplotlib.tri as mtri
+
+    interp = mtri.LinearTriInterpolator(mtri.Triangulation(pts[:, 0], pts[:, 1], tri), theta)
+    ys = sc.interp(scene["section"]["surface"], x)
+    yb = sc.interp(scene["section"]["layers"][-1]["bottom"], x)
+    depth = np.linspace(0.0, ys - yb, 2001)[1:-1]
+    th = np.ma.filled(interp(np.full_like(depth, x), ys - depth), np.nan)
+    below = np.nonzero(th < theta_mid)[0]
+    if len(below) == 0:
+        return float(ys - yb)
+    j = below[0]
+    if j == 0:
+        return 0.0
+    d0, d1, t0, t1 = depth[j - 1], depth[j], th[j - 1], th[j]
+    return float(d0 + (theta_mid - t0) * (d1 - d0) / (t1 - t0))
+
+
+def front_speed(scene: dict, infil: Path) -> dict:
+    """Front depth under the crest against time, fitted speed, kinematic estimate."""
+    rain = [r for r in scene["rainfall"] if r["intensity"] > 0]
+    if not rain:
+        return {"note": "no rainfall"}
+    surf = scene["section"]["surface"]
+    top = max(range(len(surf) - 1), key=lambda j: surf[j][1] + surf[j + 1][1])
+    x = 0.5 * (surf[top][0] + surf[top + 1][0])
+    layer = sc.layer_at(scene, x, sc.interp(surf, x) - 1e-6)
+    h = scene["materials"][scene["section"]["layers"][layer]["material"]]["hydraulic"]
+    q = rain[0]["intensity"]
+    files = output_files(infil)
+    pts, tri, data = read_fields(files[0][1])
+    theta0 = float(np.median(data["theta"]))
+    th_b = theta_behind_front(h, q)
+    mid = 0.5 * (theta0 + th_b)
+    rows = []
+    for t, p in files:
+        if t < rain[0]["start"]:
+            continue
+        pts, tri, data = read_fields(p)
+        rows.append({"t": t, "depth": front_depth(scene, pts, tri, data["theta"], x, mid)})
+    fit = None
+    moving = [r for r in rows if 0.0 < r["depth"] < 0.9 * (sc.interp(surf, x) - sc.interp(
+        scene["section"]["layers"][-1]["bottom"], x))]
+    if len(moving) >= 2:
+        t = np.array([r["t"] for r in moving])
+        d = np.array([r["depth"] for r in moving])
+        fit = float(np.polyfit(t, d, 1)[0])
+    kin = q / (th_b - theta0)
+    return {
+        "x": x, "q": q, "theta_0": theta0, "theta_behind": th_b, "theta_threshold": mid,
+        "depths": rows, "speed_m_per_h": None if fit is None else fit * 3600.0,
+        "kinematic_m_per_h": kin * 3600.0,
+        "ratio": None if fit is None else fit / kin,
+    }
+
+
+def plot_contours(scene: dict, infil: Path, out: Path) -> None:
+    plt = use()
+    files = output_files(infil)[:6]
+    if not files:
+        raise FileNotFoundError(f"{infil}: no fields_<t>.vtu")
+    ncol = 2 if len(files) > 1 else 1
+    nrow = int(np.ceil(len(files) / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(6.5 * ncol, 2.6 * nrow), squeeze=False)
+    lo = min(m["hydraulic"]["theta_r"] for m in scene["materials"].values())
+    hi = max(m["hydraulic"]["theta_s"] for m in scene["materials"].values())
+    for ax, (t, p) in zip(axes.flat, files):
+        pts, tri, data = read_fields(p)
+        cs = ax.tricontourf(pts[:, 0], pts[:, 1], tri, data["theta"], levels=np.linspace(lo, hi, 12))
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {t / 60:.0f} min")
+        ax.grid(False)
+    for ax in axes.flat[len(files):]:
+        ax.set_visible(False)
+    fig.colorbar(cs, ax=axes, label="theta (-)", shrink=0.8)
+    fig.suptitle(f"{scene['scene']['name']}: volumetric water content")
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def plot_sensors(scene: dict, infil: Path, out: Path) -> None:
+    from scripts.infiltration_post import read_csv
+
+    plt = use()
+    data = read_csv(infil / "sensors.csv")
+    t_min = data["t"] / 60.0
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for name in scene["sensors"]:
+        a1.plot(t_min, data[f"{name}_theta"], label=name)
+        a2.plot(t_min, data[f"{name}_suction_kPa"], label=name)
+    for r in scene["rainfall"]:
+        if r["intensity"] > 0:
+            for a in (a1, a2):
+                a.axvspan(r["start"] / 60, r["end"] / 60, color="tab:blue", alpha=0.06)
+    a1.set_ylabel("theta (-)")
+    a2.set_ylabel("suction (kPa)")
+    a2.set_yscale("symlog", linthresh=0.1)
+    a2.set_xlabel("t (min); shaded: rainfall")
+    a1.legend()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 3:
+        print("usage: python -m scripts.plot_infiltration SCENE_JSON INFIL_DIR REPORT_DIR",
+              file=sys.stderr)
+        return 2
+    scene = json.loads(Path(argv[0]).read_text())
+    infil, report = Path(argv[1]), Path(argv[2])
+    report.mkdir(parents=True, exist_ok=True)
+    plot_contours(scene, infil, report / "theta_contours.png")
+    if scene["sensors"]:
+        plot_sensors(scene, infil, report / "sensors.png")
+    fs = front_speed(scene, infil)
+    (report / "front_speed.json").write_text(json.dumps(fs, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

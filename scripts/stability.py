@@ -1,0 +1,187 @@
+"""Stability stage driver: finite-element strength reduction (FreeFEM) + Bishop cross-check.
+
+Inputs: a scene dict (validated, SI), ``mesh/mesh.msh`` + ``mesh/tags.json`` of the mesh stage,
+optionally a per-vertex field (unit weight, effective pore pressure) for the wet case.
+Outputs (in ``outdir``): ``ssr.in`` (FreeFEM input), ``curve.csv`` (SRF, converged,
+iterations, residual, max displacement per trial), ``summary.json`` (F_S, bracket, criterion,
+Bishop F_S and circle, wall times), ``mechanism.vtu`` (incremental displacement and plastic
+shear strain at the smallest non-converged SRF).
+
+Why one FreeFEM run per F_S (not one per trial SRF): a trial costs 0.05-3 s, while starting
+FreeFEM, reading the mesh, assembling and factorising the elastic matrix costs about as much
+again; in one process the factorisation is reused by every iteration of every trial, and each
+trial warm-starts from the highest converged state. See docs/stability.md.
+
+Entry: ``python -m scripts.stability SCENE.yaml MESHDIR OUTDIR``.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from scripts import stability_input as si
+from scripts.toolenv import ROOT, apply_env
+
+SSR_EDP = ROOT / "freefem" / "ssr.edp"
+FREEFEM = "FreeFem++-nw"
+
+
+def freefem_available() -> bool:
+    """True when the FreeFEM binary is on PATH."""
+    return shutil.which(FREEFEM) is not None
+
+
+def run_ssr(mesh: Path, input_file: Path, outdir: Path, numerics: Mapping | None = None,
+            extra: Sequence[str] = (), log: Path | None = None, timeout: float = 3600) -> dict:
+    """Run ``freefem/ssr.edp`` once (search inside); return its summary.json plus the curve."""
+    apply_env()
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    cmd = [FREEFEM, "-nw", "-ne", str(SSR_EDP), "-ssr.mesh", str(mesh), "-ssr.in", str(input_file),
+           "-ssr.out", str(outdir), *si.numerics_flags(numerics), *extra]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=os.environ.copy())
+    wall = time.perf_counter() - t0
+    text = proc.stdout + proc.stderr
+    if log is not None:
+        Path(log).write_text(" ".join(cmd) + "\n" + text)
+    if proc.returncode != 0 or not (outdir / "summary.json").exists():
+        raise RuntimeError(f"ssr.edp failed (exit {proc.returncode}):\n{text[-3000:]}")
+    summary = json.loads((outdir / "summary.json").read_text())
+    summary["process_wall_s"] = wall
+    summary["curve"] = read_curve(outdir / "curve.csv")
+    summary["log_tail"] = [l for l in text.splitlines() if l.startswith("ssr:")][-3:]
+    return summary
+
+
+def read_curve(path: Path) -> list[dict]:
+    """Trials of curve.csv sorted by SRF (the max-displacement-against-SRF curve)."""
+    lines = Path(path).read_text().strip().splitlines()
+    keys = lines[0].split(",")
+    rows = [dict(zip(keys, map(float, l.split(",")))) for l in lines[1:]]
+    return sorted(rows, key=lambda r: r["srf"])
+
+
+def displacement_jump(curve: Sequence[Mapping]) -> dict:
+    """The failure cross-check on the max-displacement-against-SRF curve.
+
+    ``failed_over_elastic``: max|u| of the smallest failed trial (at its iteration cap) over
+    max|u| of the lowest-SRF trial (elastic or nearly so); ``converged_over_elastic``: the same
+    for the largest converged trial. Both >> 1 (the curve turns up sharply before the first
+    non-converged SRF); trials warm-start, so the failed trial's value is not above the last
+    converged one's when that trial ran from an earlier state.
+    """
+    conv = [r for r in curve if r["converged"] > 0]
+    fail = [r for r in curve if r["converged"] == 0]
+    if not conv or not fail:
+        return {"failed_over_elastic": float("nan"), "converged_over_elastic": float("nan")}
+    base = min(curve, key=lambda r: r["srf"])["max_displacement_m"]
+    lo = max(conv, key=lambda r: r["srf"])["max_displacement_m"]
+    hi = min(fail, key=lambda r: r["srf"])["max_displacement_m"]
+    return {"failed_over_elastic": hi / base, "converged_over_elastic": lo / base}
+
+
+# ------------------------------------------------------------------------ test/benchmark meshes
+def build_section_mesh(scene: Mapping, outdir: Path, size: float,
+                       surface_size: float | None = None) -> dict:
+    """Mesh a (test) scene section with the mesh stage (scripts/mesh.py) at a given size.
+
+    For verification and benchmark sections given as plain dicts: ``size`` everywhere, or
+    ``surface_size`` at the ground surface growing to ``size`` over 5 ``size``. Returns the tag
+    table and the node count.
+    """
+    from scripts import mesh as mh
+
+    s = copy.deepcopy(dict(scene))
+    s.setdefault("scene", {"name": "ssr_test"})
+    fine = surface_size is not None and surface_size < size
+    s["mesh"] = {"size": size, "surface_size": surface_size if fine else size,
+                 "surface_band": 5 * size if fine else 0.0, "algorithm": "frontal_delaunay",
+                 "optimize": True}
+    summary = mh.build(s, Path(outdir))
+    return {"tags": mh.tag_table(s), "nodes": summary["nodes"]}
+
+
+def bishop_for_scene(scene: Mapping, field_xy: np.ndarray | None = None,
+                     gamma: np.ndarray | None = None, p_star: np.ndarray | None = None,
+                     **search_kw) -> dict:
+    """Bishop simplified F and critical circle for the scene (optionally a wet field)."""
+    from scripts import bishop as bp
+
+    sec = bp.section_from_scene(scene, g=si.G)
+    g_f = bp.field_from_vertices(field_xy, gamma) if gamma is not None else None
+    p_f = bp.field_from_vertices(field_xy, p_star) if p_star is not None else None
+    t0 = time.perf_counter()
+    c = bp.search(sec, gamma=g_f, p_star=p_f, **search_kw)
+    return {"factor_of_safety": c.fs, "centre": [c.xc, c.yc], "radius": c.r,
+            "x_entry": c.x_entry, "x_exit": c.x_exit, "wall_s": time.perf_counter() - t0,
+            "method": "Bishop simplified, circular search (scripts/bishop.py)"}
+
+
+def analyse(scene: Mapping, mesh_dir: Path, outdir: Path, numerics: Mapping | None = None,
+            field: Path | None = None, bishop: bool = True, log: Path | None = None) -> dict:
+    """Dry (or wet, with ``field``) SSR F_S of a scene on the mesh stage's output + Bishop.
+
+    Writes ``outdir/{ssr.in, curve.csv, summary.json, mechanism.vtu}``; returns the summary.
+    """
+    mesh_dir, outdir = Path(mesh_dir), Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    tags = json.loads((mesh_dir / "tags.json").read_text())
+    inp = si.write_input(outdir / "ssr.in", scene, tags, str(field) if field else None)
+    summary = run_ssr(mesh_dir / "mesh.msh", inp, outdir, numerics, log=log)
+    summary["displacement_jump"] = displacement_jump(summary["curve"])
+    if bishop:
+        xy = gam = pst = None
+        if field is not None:
+            data = np.loadtxt(field, skiprows=1)
+            xy, gam, pst = data[:, :2], data[:, 2], data[:, 3]
+        summary["bishop"] = bishop_for_scene(scene, xy, gam, pst)
+    curve = summary.pop("curve")
+    (outdir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    summary["curve"] = curve
+    return summary
+
+
+def format_fs(summary: Mapping) -> str:
+    """One line: F_S with its bracket and the criterion that defines it (printed with every F_S)."""
+    c = summary["criterion"]
+    s = (f"SSR F_S = {summary['factor_of_safety']:.4f} (converged {summary['srf_last_converged']:.4f}, "
+         f"failed {summary['srf_first_failed']:.4f}; cap {c['max_iterations']} iterations, "
+         f"max|dU|/max|U| < {c['tolerance']:g}, ||R||/||F|| < {c['residual_tolerance']:g}, "
+         f"bisection to {c['srf_tolerance']:g})")
+    if "bishop" in summary:
+        s += f"; Bishop F = {summary['bishop']['factor_of_safety']:.4f}"
+    return s
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m scripts.stability SCENE.yaml MESHDIR OUTDIR [FIELD]`` (dry, or wet with FIELD)."""
+    from scripts import scene as sc
+
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) not in (3, 4):
+        print("usage: python -m scripts.stability SCENE.yaml MESHDIR OUTDIR [FIELD]", file=sys.stderr)
+        return 2
+    try:
+        scene = sc.load_scene(argv[0])
+    except sc.SceneError as exc:
+        print(exc, file=sys.stderr)
+        return 1
+    field = Path(argv[3]) if len(argv) == 4 else None
+    summary = analyse(scene, Path(argv[1]), Path(argv[2]), scene.get("stability"), field,
+                      log=Path(argv[2]) / "ssr.log")
+    print(format_fs(summary))
+    return 0 if summary["status"] in ("ok", "no_failure_below_srfmax") else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,93 @@
+"""F_S(t) of a wet scene end to end: gmsh mesh, FreeFEM Richards, FreeFEM SSR at the scheduled
+times, Bishop beside each (tests/data/wet_slope.yaml). Checks, against an independent method
+and against the schedule's own contract:
+- rain removes suction: F_S at the end is below F_S before the rain (SSR and Bishop alike);
+- SSR and Bishop agree within 15 % at every analysed time (LEM and SSR differ by method:
+  Griffiths & Lane 1999 find a few per cent on homogeneous slopes; suction fields widen it);
+- the reported failure time, if any, is the first analysed time with F_S < 1 and its bracket
+  is no wider than stability.time_tolerance; a stable run says so.
+Also: interpolation of the snapshots in time is exact for fields linear in time."""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import meshio
+import numpy as np
+import pytest
+
+from scripts import fs_time
+from scripts import infiltration_run as ir
+from scripts import mesh as mh
+from scripts import scene as sc
+
+DATA = Path(__file__).parent / "data"
+
+
+def test_snapshots_interpolate_linearly_in_time(tmp_path):
+    pts = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    for t in (0.0, 100.0, 300.0):
+        f = lambda a: np.array([a, 2 * a, 3 * a]) * (1.0 + t / 100.0)
+        meshio.write(tmp_path / f"fields_{t:.0f}.vtu",
+                     meshio.Mesh(pts, [("triangle", np.array([[0, 1, 2]]))],
+                                 point_data={"psi": f(-1.0), "theta": f(0.1), "S": f(0.2)}))
+    s = fs_time.Snapshots(tmp_path)
+    got = s.at(200.0)
+    np.testing.assert_allclose(got["psi"], -np.array([1, 2, 3]) * 3.0, rtol=1e-6)
+    np.testing.assert_allclose(s.at(50.0)["theta"], 0.1 * np.array([1, 2, 3]) * 1.5, rtol=1e-6)
+    np.testing.assert_allclose(s.at(1e9)["S"], 0.2 * np.array([1, 2, 3]) * 4.0, rtol=1e-6)
+
+
+def test_snapshot_times_cover_the_rain_for_stability():
+    scene = sc.load_scene(DATA / "wet_slope.yaml")
+    times = ir.snapshot_times(scene)
+    assert times[0] == 0.0 and times[-1] == 21600.0
+    assert {3600.0, 5400.0, 7200.0, 19800.0} <= set(times)
+
+
+@pytest.fixture(scope="module")
+def wet_run(tmp_path_factory):
+    from tests.conftest import require
+
+    require("FreeFem++-nw")
+    d = tmp_path_factory.mktemp("wet")
+    scene = sc.load_scene(DATA / "wet_slope.yaml")
+    mh.build(scene, d / "mesh")
+    ir.run(scene, d / "mesh", d / "infiltration")
+    res = fs_time.run(scene, d / "mesh", d / "infiltration", d / "stability")
+    with open(d / "stability" / "fs_vs_time.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    return scene, d, res, rows
+
+
+def test_rain_lowers_the_factor_of_safety(wet_run):
+    scene, d, res, rows = wet_run
+    computed = [r for r in rows if r["computed"] == "1"]
+    first, last = computed[0], max(computed, key=lambda r: float(r["t_s"]))
+    assert float(first["t_s"]) == 0.0
+    assert float(last["fs_ssr"]) < float(first["fs_ssr"])
+    assert float(last["fs_bishop"]) < float(first["fs_bishop"])
+
+
+def test_ssr_and_bishop_agree_at_every_analysed_time(wet_run):
+    _, _, _, rows = wet_run
+    for r in rows:
+        if r["computed"] == "1" and r["ssr_status"] == "ok":
+            assert float(r["fs_ssr"]) == pytest.approx(float(r["fs_bishop"]), rel=0.15), r
+
+
+def test_failure_time_contract(wet_run):
+    scene, d, res, rows = wet_run
+    fs = {float(r["t_s"]): float(r["fs_ssr"]) for r in rows}
+    assert json.loads((d / "stability" / "schedule.json").read_text())["status"] == res["status"]
+    if res["status"] == "failed":
+        lo, hi = res["bracket_s"]
+        assert hi - lo <= scene["stability"]["time_tolerance"]
+        assert fs[hi] < 1.0 <= fs[lo]
+        assert all(v >= 1.0 for t, v in fs.items() if t < hi)
+    else:
+        assert res["status"] == "stable"
+        assert res["message"] == "no failure within the simulated period"
+        assert min(fs.values()) >= 1.0
+    assert res["criterion"]["max_iterations"] == scene["stability"]["max_iterations"]

@@ -1,0 +1,218 @@
+"""Stability stage: FreeFEM strength reduction (freefem/ssr.edp) and the Bishop cross-check
+(scripts/bishop.py) against tests/data/ssr_references.json (sources and tolerances there).
+
+FreeFEM tests skip when FreeFem++-nw is missing and fail under CI=true (conftest.require).
+Meshes are made here with scripts.stability.build_section_mesh (the mesh stage at a given size).
+Run time on 2 shared cores: about 2 minutes (each SSR F_S 8-25 s on meshes of 300-700 nodes).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from scripts import bishop as bp
+from scripts import stability as st
+from scripts import stability_input as si
+
+DATA = Path(__file__).parent / "data" / "ssr_references.json"
+REF = json.loads(DATA.read_text())
+# The test meshes: (size, surface size) in m; the benchmark refines them further.
+MESH = {"griffiths_lane_ex1": (1.0, None), "griffiths_lane_ex2": (1.0, None),
+        "infinite_slope": (1.5, 0.4)}
+
+
+def ssr_case(key: str, tmp: Path, extra: dict | None = None) -> dict:
+    case = REF[key]
+    size, surface = MESH[key]
+    st.build_section_mesh(case["scene"], tmp / "mesh", size, surface)
+    return st.analyse(case["scene"], tmp / "mesh", tmp / "ssr", extra, bishop=False)
+
+
+# ------------------------------------------------------------------------------ pure Python
+def test_input_file_format_and_fixity_from_sides():
+    case = REF["griffiths_lane_ex2"]["scene"]
+    tags = {"boundaries": {b["name"]: 1 + i for i, b in enumerate(case["boundaries"])},
+            "regions": {"soil": 101}}
+    text = si.input_text(case, tags).splitlines()
+    assert text[0] == "slidechain_ssr_input 1" and text[1] == "field none" and text[2] == "regions 1"
+    tag, c, phi, psi, e, nu, gam = text[3].split()
+    assert (int(tag), float(c), float(phi), float(psi)) == (101, 1e4, 20.0, 0.0)
+    assert float(e) == 1e8 and float(nu) == 0.3 and math.isclose(float(gam), 2.0e4, rel_tol=1e-9)
+    assert text[4] == "fixity 4"
+    fix = {int(l.split()[0]): tuple(map(int, l.split()[1:])) for l in text[5:]}
+    # surface free, left/right rollers (x fixed), base fixed in x and y
+    assert fix == {1: (0, 0), 2: (1, 0), 3: (1, 0), 4: (1, 1)}
+
+
+def test_effective_pore_pressure_and_unit_weight():
+    psi = np.array([-2.0, -0.5, 0.0, 1.5])
+    se = np.array([0.3, 0.8, 1.0, 1.0])
+    p = si.effective_pore_pressure(psi, se)
+    assert np.allclose(p, [0.3 * -2.0 * si.GAMMA_W, 0.8 * -0.5 * si.GAMMA_W, 0.0, 1.5 * si.GAMMA_W])
+    assert np.allclose(si.unit_weight(1600.0, np.array([0.05, 0.38])), [(1600 + 50) * 9.81, (1600 + 380) * 9.81])
+
+
+def test_numerics_flags_from_schema_keys():
+    flags = si.numerics_flags({"srf_initial": 0.8, "max_iterations": 500, "tolerance": 1e-4, "scan_times": 8})
+    assert flags == ["-ssr.srf0", "0.8", "-ssr.maxit", "500", "-ssr.tol", "0.0001"]
+
+
+def test_bishop_griffiths_lane_example1():
+    case = REF["griffiths_lane_ex1"]
+    c = bp.search(bp.section_from_scene(case["scene"]))
+    print(f"Bishop Example 1: F = {c.fs:.4f} (reference {case['fs_reference']} +- {case['tolerance_bishop']})")
+    assert abs(c.fs - case["fs_reference"]) <= case["tolerance_bishop"]
+    assert c.x_exit <= 32.0 + 1e-9 and c.yc - c.r >= -1e-9      # a toe circle above the rigid base
+
+
+def test_bishop_griffiths_lane_example2():
+    case = REF["griffiths_lane_ex2"]
+    c = bp.search(bp.section_from_scene(case["scene"]))
+    print(f"Bishop Example 2: F = {c.fs:.4f} (reference ~{case['fs_reference']} +- {case['tolerance_bishop']})")
+    assert abs(c.fs - case["fs_reference"]) <= case["tolerance_bishop"]
+
+
+def test_bishop_infinite_slope_within_3_percent():
+    case = REF["infinite_slope"]
+    c = bp.search(bp.section_from_scene(case["scene"]))
+    rel = c.fs / case["fs_reference"] - 1.0
+    print(f"Bishop cohesionless slope: F = {c.fs:.4f}, analytic {case['fs_reference']:.4f}, {100 * rel:+.2f} %")
+    assert abs(rel) <= case["tolerance_relative"]
+
+
+def test_bishop_single_circle_hand_check():
+    """A flat-topped block cut by a circle: F from the formula by hand for phi = 0 (F = c L / W a)."""
+    scene = {"section": {"x_left": -10.0, "x_right": 10.0, "surface": [[-10.0, 0.0], [0.0, 0.0], [10.0, -5.0]],
+                         "layers": [{"name": "s", "material": "m", "bottom": [[-10.0, -20.0], [10.0, -20.0]]}]},
+             "materials": {"m": {"mechanical": {"cohesion": 2.0e4, "friction_angle": 1e-9, "dry_density": 2000.0}}}}
+    sec = bp.section_from_scene(scene)
+    f, xa, xb = bp.bishop_fs(sec, 0.0, 5.0, 8.0, nslices=4000)
+    # phi = 0: F = c * arc length / sum(W sin a); check against direct quadrature
+    x = np.linspace(xa, xb, 200001)
+    xm = 0.5 * (x[1:] + x[:-1])
+    yb = 5.0 - np.sqrt(64.0 - xm ** 2)
+    h = np.interp(xm, [-10, 0, 10], [0, 0, -5]) - yb
+    w = 2000 * 9.81 * h * np.diff(x)
+    arc = 8.0 * (math.asin(xb / 8.0) - math.asin(xa / 8.0))
+    f_ref = 2.0e4 * arc / np.sum(w * (0.0 - xm) / 8.0)
+    assert f == pytest.approx(f_ref, rel=2e-3)
+
+
+def test_bishop_pore_pressure_lowers_fs():
+    case = REF["griffiths_lane_ex1"]
+    sec = bp.section_from_scene(case["scene"])
+    dry = bp.bishop_fs(sec, 29.0, 24.1, 24.1)[0]
+    wet = bp.bishop_fs(sec, 29.0, 24.1, 24.1, p_star=lambda x, y: 9810.0 * np.maximum(5.0 - y, 0.0))[0]
+    suction = bp.bishop_fs(sec, 29.0, 24.1, 24.1, p_star=lambda x, y: -5000.0 + 0.0 * x)[0]
+    assert wet < dry < suction
+
+
+# ------------------------------------------------------------------------------ FreeFEM
+def test_return_mapping_selftest(freefem):
+    import subprocess
+    proc = subprocess.run([freefem, "-nw", "-ne", str(st.SSR_EDP), "-ssr.selftest", "1"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    assert "selftest passed" in proc.stdout
+
+
+def test_ssr_griffiths_lane_example1(freefem, tmp_path):
+    case = REF["griffiths_lane_ex1"]
+    s = ssr_case("griffiths_lane_ex1", tmp_path)
+    print(st.format_fs(s))
+    assert s["status"] == "ok"
+    assert abs(s["factor_of_safety"] - case["fs_reference"]) <= case["tolerance_ssr"]
+    assert s["srf_first_failed"] - s["srf_last_converged"] <= 0.005 + 1e-12
+    crit = s["criterion"]
+    assert crit["max_iterations"] == 500 and crit["tolerance"] == 1e-4
+    # cross-check: the max-displacement-against-SRF curve jumps at the first failed SRF
+    jump = s["displacement_jump"]
+    print("max|u| / elastic max|u|:", jump)
+    assert jump["failed_over_elastic"] > 2.0 and jump["converged_over_elastic"] > 2.0
+    conv = sorted((r for r in s["curve"] if r["converged"]), key=lambda r: r["srf"])
+    assert all(r["iterations"] < crit["max_iterations"] for r in conv)
+    u = [r["max_displacement_m"] for r in conv]
+    assert all(b >= a * (1 - 1e-6) for a, b in zip(u, u[1:]))      # monotone curve
+    # mechanism at the first non-converged SRF
+    import meshio
+    m = meshio.read(tmp_path / "ssr" / "mechanism.vtu")
+    assert {"incremental_displacement", "displacement"} <= set(m.point_data)
+    assert {"plastic_shear_strain", "incremental_shear_strain"} <= set(m.cell_data)
+    tri = [i for i, c in enumerate(m.cells) if c.type == "triangle"][0]
+    gp = m.cell_data["plastic_shear_strain"][tri]
+    assert np.max(gp) > 0.0
+    # the FE mechanism lies on Bishop's critical circle: the 5 % most sheared cells (incremental
+    # shear strain of the failed trial) sit at the circle's radius from its centre (+- 1.5 m)
+    c = bp.search(bp.section_from_scene(case["scene"]))
+    cen = m.points[m.cells[tri].data, :2].mean(axis=1)
+    g = np.asarray(m.cell_data["incremental_shear_strain"][tri]).ravel()
+    d = np.hypot(*(cen[g >= np.quantile(g, 0.95)] - [c.xc, c.yc]).T)
+    print(f"mechanism: distance to the Bishop centre {d.mean():.2f} +- {d.std():.2f} m, R = {c.r:.2f} m")
+    assert abs(d.mean() - c.r) < 1.5 and d.std() < 1.5
+
+
+def test_ssr_griffiths_lane_example2(freefem, tmp_path):
+    case = REF["griffiths_lane_ex2"]
+    s = ssr_case("griffiths_lane_ex2", tmp_path)
+    print(st.format_fs(s))
+    assert abs(s["factor_of_safety"] - case["fs_reference"]) <= case["tolerance_ssr"]
+
+
+def test_ssr_infinite_slope(freefem, tmp_path):
+    """SSR on the cohesionless slope: within 5 % here (2.9 % measured on this surface-refined
+    mesh); the 3 % acceptance is met by Bishop (test above)."""
+    case = REF["infinite_slope"]
+    s = ssr_case("infinite_slope", tmp_path, {"srf_initial": 1.4, "srf_step": 0.1})
+    rel = s["factor_of_safety"] / case["fs_reference"] - 1.0
+    print(st.format_fs(s), f"analytic {case['fs_reference']:.4f}, {100 * rel:+.2f} %")
+    assert abs(rel) <= 0.05
+
+
+def test_ssr_field_file_matches_region_values(freefem, tmp_path):
+    """The wet-case path: a per-vertex field equal to the dry region values gives the same
+    displacements as the region table (vertex order and coordinates checked by ssr.edp)."""
+    import meshio
+    case = REF["griffiths_lane_ex1"]
+    info = st.build_section_mesh(case["scene"], tmp_path / "mesh", 2.0)
+    m = meshio.read(tmp_path / "mesh" / "mesh.msh", file_format="gmsh")
+    gam = np.full(len(m.points), 2.0e4)
+    field = si.write_field(tmp_path / "field.txt", m.points, gam, np.zeros(len(m.points)))
+    out = {}
+    for name, fpath in (("dry", None), ("field", field)):
+        inp = si.write_input(tmp_path / f"{name}.in", case["scene"], info["tags"], str(fpath) if fpath else None)
+        s = st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / name, extra=["-ssr.srf", "1.2"])
+        out[name] = s["curve"][0]
+    assert out["dry"]["converged"] == out["field"]["converged"] == 1
+    assert out["field"]["max_displacement_m"] == pytest.approx(out["dry"]["max_displacement_m"], rel=1e-9)
+    # a positive pore pressure (water table at y = 5 m) weakens the slope: more displacement
+    p = si.effective_pore_pressure(np.maximum(5.0 - m.points[:, 1], 0.0), np.ones(len(m.points)))
+    wet = si.write_field(tmp_path / "wet.txt", m.points, gam, p)
+    inp = si.write_input(tmp_path / "wet.in", case["scene"], info["tags"], str(wet))
+    s = st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / "wet", extra=["-ssr.srf", "1.2"])
+    r = s["curve"][0]
+    assert r["converged"] == 0 or r["max_displacement_m"] > out["dry"]["max_displacement_m"]
+
+
+def test_wet_field_from_infiltration(tmp_path):
+    """psi, theta per vertex -> (gamma, p*) with S_e from the vertex's material (upper layer at
+    an interface); the file is in the mesh's vertex order."""
+    scene = json.loads(json.dumps(REF["griffiths_lane_ex1"]["scene"]))
+    scene["materials"]["soil"]["hydraulic"] = {"theta_r": 0.05, "theta_s": 0.40}
+    info = st.build_section_mesh(scene, tmp_path / "mesh", 3.0)
+    import meshio
+    pts = meshio.read(tmp_path / "mesh" / "mesh.msh", file_format="gmsh").points
+    psi = 4.0 - pts[:, 1]                       # water table at y = 4 m
+    theta = np.where(psi >= 0, 0.40, 0.225)     # S_e = 0.5 above the table
+    path = si.wet_field(scene, info["tags"], tmp_path / "mesh" / "mesh.msh", tmp_path / "f.txt", psi, theta)
+    lines = path.read_text().splitlines()
+    assert int(lines[0]) == len(pts)
+    data = np.loadtxt(path, skiprows=1)
+    assert np.allclose(data[:, :2], pts[:, :2])
+    rho_d = 2.0e4 / 9.81
+    assert np.allclose(data[:, 2], (rho_d + theta * 1000.0) * 9.81)
+    chi = np.where(psi >= 0, 1.0, 0.5)
+    assert np.allclose(data[:, 3], chi * 9810.0 * psi)

@@ -1,0 +1,35 @@
+rule solve_richards:
+    """2D Richards infiltration (FreeFEM): fields at the output times, sensors, mass balance."""
+    input:
+        scene="results/{scene}/scene.json",
+        msh="results/{scene}/mesh/mesh.msh",
+        tags="results/{scene}/mesh/tags.json",
+    output:
+        input="results/{scene}/infiltration/input.txt",
+        summary="results/{scene}/infiltration/summary.json",
+        sensors="results/{scene}/infiltration/sensors.csv",
+        mass="results/{scene}/infiltration/mass_balance.csv",
+    log:
+        "logs/{scene}/infiltration.log",
+    benchmark:
+        "benchmarks/{scene}/solve_richards.tsv"
+    shell:
+        "{PY} -m scripts.infiltration_run {input.scene} $(dirname {input.msh})"
+        " $(dirname {output.summary}) > {log} 2>&1"
+
+
+rule plot_infiltration:
+    """Water-content contours, sensor histories, wetting-front speed against the kinematic estimate."""
+    input:
+        scene="results/{scene}/scene.json",
+        summary="results/{scene}/infiltration/summary.json",
+    output:
+        contours="results/{scene}/report/theta_contours.png",
+        front="results/{scene}/report/front_speed.json",
+    log:
+        "logs/{scene}/plot_infiltration.log",
+    benchmark:
+        "benchmarks/{scene}/plot_infiltration.tsv"
+    shell:
+        "{PY} -m scripts.plot_infiltration {input.scene} $(dirname {input.summary})"
+        " $(dirname {output.contours}) > {log} 2>&1"

@@ -1,0 +1,52 @@
+rule solve_ssr_dry:
+    """Strength reduction of a dry scene (no infiltration stage): one F_S, Bishop beside it."""
+    input:
+        scene="results/{scene}/scene.json",
+        msh="results/{scene}/mesh/mesh.msh",
+        tags="results/{scene}/mesh/tags.json",
+    output:
+        summary="results/{scene}/stability/dry/summary.json",
+        curve="results/{scene}/stability/dry/curve.csv",
+    log:
+        "logs/{scene}/stability_dry.log",
+    benchmark:
+        "benchmarks/{scene}/solve_ssr_dry.tsv"
+    shell:
+        "{PY} -m scripts.stability {input.scene} $(dirname {input.msh})"
+        " $(dirname {output.summary}) > {log} 2>&1"
+
+
+rule solve_ssr:
+    """F_S(t) from the infiltration snapshots: coarse scan, bisection in time, failure time."""
+    input:
+        scene="results/{scene}/scene.json",
+        msh="results/{scene}/mesh/mesh.msh",
+        infiltration="results/{scene}/infiltration/summary.json",
+    output:
+        fs="results/{scene}/stability/fs_vs_time.csv",
+        schedule="results/{scene}/stability/schedule.json",
+        failure="results/{scene}/stability/failure.json",
+    log:
+        "logs/{scene}/stability.log",
+    benchmark:
+        "benchmarks/{scene}/solve_ssr.tsv"
+    shell:
+        "{PY} -m scripts.fs_time {input.scene} $(dirname {input.msh})"
+        " $(dirname {input.infiltration}) $(dirname {output.fs}) > {log} 2>&1"
+
+
+rule plot_stability:
+    """F_S against time with the published failure times; the failure surface over the slope."""
+    input:
+        scene="results/{scene}/scene.json",
+        failure="results/{scene}/stability/failure.json",
+    output:
+        fs="results/{scene}/report/fs_vs_time.png",
+        compare="results/{scene}/report/stability.json",
+    log:
+        "logs/{scene}/plot_stability.log",
+    benchmark:
+        "benchmarks/{scene}/plot_stability.tsv"
+    shell:
+        "{PY} -m scripts.plot_stability {input.scene} $(dirname {input.failure})"
+        " $(dirname {output.fs}) > {log} 2>&1"
