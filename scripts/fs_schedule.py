@@ -28,13 +28,15 @@ class Schedule:
     times: list[float] = field(default_factory=list)       # every time with an F_S value
     fs: list[float] = field(default_factory=list)
     computed: list[bool] = field(default_factory=list)     # False: reused from an equal state
+    source: list[float] = field(default_factory=list)      # the analysed time each F_S comes from
     failure_time: float | None = None
     bracket: tuple[float, float] | None = None
     status: str = "stable"          # stable | failed | unstable_initially
 
     def table(self) -> list[dict]:
         order = np.argsort(self.times, kind="stable")
-        return [{"t": self.times[i], "fs": self.fs[i], "computed": self.computed[i]} for i in order]
+        return [{"t": self.times[i], "fs": self.fs[i], "computed": self.computed[i],
+                 "source": self.source[i]} for i in order]
 
 
 def same_state(a: np.ndarray, b: np.ndarray, rtol: float) -> bool:
@@ -53,16 +55,17 @@ def schedule(evaluate: Callable[[float], float], t_start: float, t_first_rain: f
     if n_scan < 2 or time_tolerance <= 0:
         raise ValueError("need n_scan >= 2 and time_tolerance > 0")
     out = Schedule()
-    states: list[tuple[np.ndarray, float]] = []
+    states: list[tuple[np.ndarray, float, float]] = []
 
     def fs_at(t: float) -> float:
         if state is not None:
             s = state(t)
-            for s_old, fs_old in states:
+            for s_old, fs_old, t_old in states:
                 if same_state(s, s_old, state_rtol):
                     out.times.append(t)
                     out.fs.append(fs_old)
                     out.computed.append(False)
+                    out.source.append(t_old)
                     return fs_old
         f = float(evaluate(t))
         if not np.isfinite(f):
@@ -70,8 +73,9 @@ def schedule(evaluate: Callable[[float], float], t_start: float, t_first_rain: f
         out.times.append(t)
         out.fs.append(f)
         out.computed.append(True)
+        out.source.append(t)
         if state is not None:
-            states.append((s, f))
+            states.append((s, f, t))
         return f
 
     if fs_at(t_start) < 1.0:

@@ -130,11 +130,12 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
                                  state=state, state_rtol=numerics["state_tolerance"])
     with open(outdir / "fs_vs_time.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["t_s", "t_min", "fs_ssr", "fs_bishop", "ssr_status", "computed", "wall_s"])
+        w.writerow(["t_s", "t_min", "fs_ssr", "fs_bishop", "ssr_status", "computed", "source_t_s",
+                    "wall_s"])
         for r in sched.table():
-            extra = rows.get(r["t"], {})
-            w.writerow([r["t"], r["t"] / 60.0, r["fs"], extra.get("bishop", ""),
-                        extra.get("status", "reused"), int(r["computed"]), extra.get("wall_s", "")])
+            src = rows[r["source"]]
+            w.writerow([r["t"], r["t"] / 60.0, r["fs"], src["bishop"], src["status"],
+                        int(r["computed"]), r["source"], src["wall_s"] if r["computed"] else 0.0])
     result = {
         "status": sched.status,
         "failure_time_s": sched.failure_time,

@@ -51,6 +51,7 @@ def test_unchanged_state_is_not_recomputed():
     reused = [r for r in s.table() if not r["computed"]]
     assert {r["t"] for r in reused} >= {100.0, 200.0, 300.0, 400.0, 500.0}
     assert all(t not in calls for t in (100.0, 200.0, 300.0, 400.0))
+    assert all(r["source"] in calls and r["fs"] == 1.5 for r in reused)  # F_S(t <= 500) = 1.5
     assert s.status == "stable"            # F_S(1000) = 1.0 exactly: not below 1
 
 
