@@ -42,6 +42,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/mesh.smk"
 include: "workflow/rules/infiltration.smk"
 include: "workflow/rules/stability.smk"
+include: "workflow/rules/runout.smk"
 
 
 rule all:

@@ -91,3 +91,48 @@ def test_failure_time_contract(wet_run):
         assert res["message"] == "no failure within the simulated period"
         assert min(fs.values()) >= 1.0
     assert res["criterion"]["max_iterations"] == scene["stability"]["max_iterations"]
+
+
+# ---- transition and propagation of the failed mass (scripts/transition.py, scripts/run_sph.py)
+@pytest.fixture(scope="module")
+def runout(wet_run):
+    from scripts import run_sph, transition
+    from tests.conftest import IN_CI
+
+    scene, d, res, _ = wet_run
+    if res["status"] != "failed":
+        pytest.fail("the wet test slope must fail for the runout tests")
+    rec = transition.build(scene, d / "stability", d / "runout")
+    if not run_sph.SPH.exists():
+        if IN_CI:
+            pytest.fail(f"{run_sph.SPH} missing in CI: make setup must build it")
+        pytest.skip("SPH solver not built")
+    metrics = {law: run_sph.run(d / "runout" / "transition.json", law, d / "runout" / f"sph_{law}")
+               for law in scene["runout"]["rheologies"]}
+    return scene, d, rec, metrics
+
+
+def test_transition_carries_the_failed_mass_and_its_saturation(runout):
+    scene, d, rec, _ = runout
+    failure = json.loads((d / "stability" / "failure.json").read_text())
+    # particles fill the failed polygon: the lattice loses at most the dx/2 band along the slip
+    assert 0.85 <= rec["particle_area_m2"] / failure["area_m2"] <= 1.05
+    assert rec["mean_S_particles"] == pytest.approx(failure["mean_S"], abs=0.02)
+    # eq. 16 with the silt's default grain properties (rho_p 2650, kappa 0.4)
+    S = np.loadtxt(d / "runout" / "particles.csv", delimiter=",", skiprows=1)[:, 2]
+    rho_b = 0.6 * 2650.0 + 0.4 * S * 1000.0
+    assert rec["mass_kg_per_m"] == pytest.approx(np.sum(rho_b) * rec["dx"] ** 2, rel=1e-6)  # S to 6 digits
+    terrain = np.loadtxt(d / "runout" / "terrain.csv", delimiter=",", skiprows=1)
+    assert terrain[0, 0] == scene["section"]["x_left"] and terrain[-1, 0] == scene["section"]["x_right"]
+    assert rec["front_direction"] == "-x"  # this slope faces -x
+
+
+def test_sph_moves_the_failed_mass_downslope_and_no_faster_than_free_sliding(runout):
+    scene, d, rec, metrics = runout
+    t = scene["runout"]["end_time"]
+    beta = np.arctan2(2.0, 3.0)  # the test slope: 2 m up over 3 m
+    bound = 0.5 * 9.81 * np.sin(beta) * t ** 2  # frictionless block on the slope
+    for law, m in metrics.items():
+        assert m["status"] == "ok" and m["stop_reason"] != "nan", law
+        assert m["removed_particles"] == 0 and m["particles"] == rec["particles"]
+        assert 0.0 < m["runout"] <= bound, (law, m["runout"], bound)

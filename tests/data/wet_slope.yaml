@@ -2,7 +2,7 @@
 # water table at y = 0.5 m, heavy rain (2 K_s) that wets the slope and removes the suction.
 # Coarse on purpose: the test runs the real FreeFEM infiltration and a handful of SSRs.
 scene: {name: wet_slope, description: "F_S(t) integration test: suction loss under heavy rain."}
-stages: {infiltration: true, stability: true, runout: false}
+stages: {infiltration: true, stability: true, runout: true}
 section:
   x_left: 0.0
   x_right: 10.0
@@ -25,3 +25,4 @@ time: {end: 21600.0, output_times: []}
 mesh: {size: 0.35, surface_size: 0.35}
 infiltration: {dt_max: 300.0}
 stability: {scan_times: 4, time_tolerance: 1800.0, field_interval: 1800.0, srf_initial: 1.0}
+runout: {particle_spacing: 0.05, end_time: 0.4, rheologies: [saturation_power_law, bingham_biviscous]}

@@ -13,6 +13,9 @@ def targets(scene, scenes):
     if stages["stability"]:
         out += ([f"results/{scene}/stability/failure.json", f"results/{scene}/report/fs_vs_time.png"]
                 if stages["infiltration"] else [f"results/{scene}/stability/dry/summary.json"])
+    if stages["infiltration"] and stages["stability"] and stages["runout"]:
+        out += [f"results/{scene}/runout/sph_{law}/metrics.json"
+                for law in scenes[scene]["runout"]["rheologies"]]
     out += [f"results/{name}/mesh/summary.json" for name in sorted(scenes)]
     return sorted(set(out))
 

@@ -1,0 +1,64 @@
+"""Propagation with the in-repo SPH solver for one rheology of the transition stage.
+
+Inputs: ``runout/transition.json`` and its ``case_<rheology>.json`` (scripts/transition.py).
+Outputs: ``runout/sph_<rheology>/`` (frames/*.vtu, series.csv, deposit.csv, metrics.json, from
+``build/sph/slidechain-sph``). When the scene did not fail, ``metrics.json`` says
+``"status": "skipped"`` with the reason, and nothing else is written. A solver failure (bad
+case: exit 2, NaN: exit 3) is passed on with its message.
+
+Entry: ``python -m scripts.run_sph TRANSITION_JSON RHEOLOGY OUTDIR``.
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from scripts.toolenv import ROOT, apply_env
+
+SPH = ROOT / "build" / "sph" / "slidechain-sph"
+
+
+def run(transition: Path, rheology: str, outdir: Path) -> dict:
+    rec = json.loads(transition.read_text())
+    outdir.mkdir(parents=True, exist_ok=True)
+    if rec["status"] != "ok":
+        m = {"status": "skipped", "reason": rec.get("message", rec["status"])}
+        (outdir / "metrics.json").write_text(json.dumps(m, indent=2) + "\n")
+        return m
+    if rheology not in rec["cases"]:
+        raise ValueError(f"{transition}: no case for rheology {rheology!r} "
+                         f"(have {', '.join(rec['cases'])})")
+    if not SPH.exists():
+        raise FileNotFoundError(f"{SPH} is missing: run `make setup`")
+    apply_env()
+    case = transition.parent / rec["cases"][rheology]
+    p = subprocess.run([str(SPH), "run", str(case), "--out", str(outdir), "--quiet"],
+                       capture_output=True, text=True)
+    (outdir / "sph.log").write_text(p.stdout + p.stderr)
+    if p.returncode != 0:
+        raise RuntimeError(f"slidechain-sph failed (exit {p.returncode}): {p.stderr[-2000:]}")
+    m = json.loads((outdir / "metrics.json").read_text())
+    m["status"] = "ok"
+    (outdir / "metrics.json").write_text(json.dumps(m, indent=2) + "\n")
+    return m
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 3:
+        print("usage: python -m scripts.run_sph TRANSITION_JSON RHEOLOGY OUTDIR", file=sys.stderr)
+        return 2
+    try:
+        m = run(Path(argv[0]), argv[1], Path(argv[2]))
+    except (RuntimeError, ValueError, FileNotFoundError) as exc:
+        print(f"sph: {exc}", file=sys.stderr)
+        return 1
+    print(f"sph {argv[1]}: {m['status']}" + (f", runout {m['runout']:.3f} m, {m['steps']} steps, "
+                                              f"{m['wall_time_s']:.1f} s" if m["status"] == "ok" else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
