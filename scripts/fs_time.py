@@ -103,20 +103,14 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         data = np.loadtxt(field_file(t), skiprows=1)
         return np.concatenate([data[:, 2], data[:, 3]])
 
-    known: dict[float, float] = {}
-
     def evaluate(t: float) -> float:
         d = outdir / f"ssr_{label(t)}"
-        # Warm bracket: F_S(t) is continuous, so the SRF search starts half a step below the
-        # F_S of the nearest analysed time instead of at srf_initial. (A smaller step was
-        # tried and lost: stepping down through failed trials, each run to the iteration cap,
-        # costs more than the bisection it saves.)
-        num = dict(numerics)
-        if known:
-            near = known[min(known, key=lambda k: abs(k - t))]
-            num["srf_initial"] = max(numerics["srf_min"], near - 0.5 * numerics["srf_step"])
+        # Every time starts its SRF search from stability.srf_initial. The SSR result depends on
+        # the trial path (each trial warm-starts from the last converged state; starting at the
+        # neighbouring F_S moved one Park value from 1.65 to 1.41), so a common start keeps
+        # F_S(t) independent of the order in which the times are analysed.
         t0 = time.perf_counter()
-        summary = st.analyse(scene, mesh_dir, d, num, field_file(t), log=d / "ssr.log")
+        summary = st.analyse(scene, mesh_dir, d, numerics, field_file(t), log=d / "ssr.log")
         wall = time.perf_counter() - t0
         print(f"t = {t:.0f} s: {st.format_fs(summary)}", flush=True)
         rows[t] = {"bishop": summary.get("bishop", {}).get("factor_of_safety", float("nan")),
@@ -130,7 +124,6 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         if summary["status"] != "ok":
             raise RuntimeError(f"SSR at t = {t:.0f} s ended with status {summary['status']}; "
                                f"see {d / 'ssr.log'}")
-        known[t] = summary["factor_of_safety"]
         return summary["factor_of_safety"]
 
     rain = [r["start"] for r in scene["rainfall"] if r["intensity"] > 0]
