@@ -314,7 +314,7 @@ def _semantic_errors(scene: dict) -> list[str]:
         if layer["material"] not in mats:
             errs.append(f"section.layers[{i}].material = {layer['material']!r}: material used but "
                         f"not defined (defined: {', '.join(sorted(mats))})")
-    need_mech = scene["stages"]["stability"] and scene["stages"].get("stability", True)
+    need_mech = scene["stages"]["stability"]
     for name, m in mats.items():
         h = m["hydraulic"]
         if not h["theta_r"] < h["theta_s"]:

@@ -4,8 +4,8 @@ and against the schedule's own contract:
 - rain removes suction: F_S at the end is below F_S before the rain (SSR and Bishop alike);
 - SSR and Bishop agree within 15 % at every analysed time (LEM and SSR differ by method:
   Griffiths & Lane 1999 find a few per cent on homogeneous slopes; suction fields widen it);
-- the reported failure time, if any, is the first analysed time with F_S < 1 and its bracket
-  is no wider than stability.time_tolerance; a stable run says so.
+- the reported failure time is the first analysed time with F_S < 1 and its bracket is no
+  wider than stability.time_tolerance.
 Also: interpolation of the snapshots in time is exact for fields linear in time."""
 from __future__ import annotations
 
@@ -81,15 +81,14 @@ def test_failure_time_contract(wet_run):
     scene, d, res, rows = wet_run
     fs = {float(r["t_s"]): float(r["fs_ssr"]) for r in rows}
     assert json.loads((d / "stability" / "schedule.json").read_text())["status"] == res["status"]
-    if res["status"] == "failed":
-        lo, hi = res["bracket_s"]
-        assert hi - lo <= scene["stability"]["time_tolerance"]
-        assert fs[hi] < 1.0 <= fs[lo]
-        assert all(v >= 1.0 for t, v in fs.items() if t < hi)
-    else:
-        assert res["status"] == "stable"
-        assert res["message"] == "no failure within the simulated period"
-        assert min(fs.values()) >= 1.0
+    # the test slope is built to fail within the period (F_S 1.89 dry, 0.99 at 360 min)
+    assert res["status"] == "failed"
+    lo, hi = res["bracket_s"]
+    assert hi - lo <= scene["stability"]["time_tolerance"]
+    assert fs[hi] < 1.0 <= fs[lo]
+    assert all(v >= 1.0 for t, v in fs.items() if t < hi)
+    failure = json.loads((d / "stability" / "failure.json").read_text())
+    assert failure["status"] == "failed" and failure["time"] == hi
     assert res["criterion"]["max_iterations"] == scene["stability"]["max_iterations"]
 
 
