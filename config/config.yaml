@@ -15,8 +15,10 @@ section:
   # CHOICE (geometry): the paper gives no dimensions (Figure 2 is a sketch). We take a
   # laboratory flume 2.4 m long: a 0.1 m sand toe, a slope 0.7 m high at 32 deg, a crest,
   # all on a 5 cm crushed-stone layer on the flume floor. 32 deg is just below the sand's
-  # friction angle (33.6 deg), so the dry slope stands (tan 33.6 / tan 32 = 1.06) and
-  # failure needs the rain. Slope run 0.7 / tan(32 deg) = 1.12 m.
+  # friction angle (33.6 deg), so the initially dry slope stands (tan 33.6 / tan 32 = 1.06).
+  # Slope run 0.7 / tan(32 deg) = 1.12 m. With the paper's data this slope does not fail
+  # under the rain (no positive pore pressure forms; suction only adds strength), nor do
+  # steeper ones up to 44 deg: benchmarks/park_failure_study.py, docs/stability.md.
   x_left: 0.0
   x_right: 2.4
   surface: [[0.0, 0.15], [0.5, 0.15], [1.62, 0.85], [2.4, 0.85]]
@@ -117,6 +119,11 @@ mesh:
 
 infiltration: {}
 stability:
+  # CHOICE (effective stress in suction; the paper names Bishop's equation without chi):
+  # chi = S_e (Lu & Likos' suction stress). chi = S would give the dry sand at theta_r a
+  # suction stress of S_r s = 0.13 x 9.8 kPa at the chosen psi_0 = -1 m, i.e. a strength
+  # that depends on an unmeasured initial suction.
+  suction_stress: effective_saturation
   # Seed paper, section 3.2: failure 140 min after rain onset in Park's experiment, 130 min in
   # Park's numerics, 145 min in the seed paper (F_S < 1 at t = 325 min); rain starts at 180 min.
   reported_failures:

@@ -7,8 +7,8 @@ the times of scripts/infiltration_run.snapshot_times), an output folder. Method:
   effective pore pressure chi gamma_w psi, chi = S_e: scripts/stability_input.py);
 - the times analysed are chosen by scripts/fs_schedule.py (t = 0, coarse scan over the rain,
   bisection in time to ``stability.time_tolerance``; unchanged states reuse their F_S);
-- each analysed time runs one SSR search (FreeFEM) and the Bishop cross-check, in
-  ``ssr_<t>/`` (curve.csv = displacement against SRF, summary.json, mechanism.vtu).
+- each analysed time runs the Bishop cross-check, then one SSR search (FreeFEM) started at the
+  Bishop F, in ``ssr_<t>/`` (curve.csv = displacement against SRF, summary.json, mechanism.vtu).
 
 Outputs: ``fs_vs_time.csv`` (t, F_S, Bishop F, computed, wall s), ``schedule.json`` (status,
 failure time, bracket, the criterion printed with every F_S), ``failure.json`` (at failure:
@@ -105,16 +105,22 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
 
     def evaluate(t: float) -> float:
         d = outdir / f"ssr_{label(t)}"
-        # Every time starts its SRF search from stability.srf_initial. The SSR result depends on
-        # the trial path (each trial warm-starts from the last converged state; starting at the
-        # neighbouring F_S moved one Park value from 1.65 to 1.41), so a common start keeps
-        # F_S(t) independent of the order in which the times are analysed.
+        # Each time runs its own search. With stability.srf_start = bishop (default) it starts at
+        # the SSR F_S of the nearest time already analysed (F_S changes little between
+        # neighbouring times: fewer bracketing trials), the first time at its Bishop F; with
+        # srf_initial, at stability.srf_initial. Every SSR trial starts from the unloaded state
+        # (cold start), so F_S(t) depends neither on the start nor on the order in which the
+        # times are analysed (the former warm start did: one Park value moved from 1.65 to 1.41).
+        done = [u for u in rows if rows[u]["status"] == "ok"]
+        hint = rows[min(done, key=lambda u: abs(u - t))]["fs"] if done else None
         t0 = time.perf_counter()
-        summary = st.analyse(scene, mesh_dir, d, numerics, field_file(t), log=d / "ssr.log")
+        summary = st.analyse(scene, mesh_dir, d, numerics, field_file(t), log=d / "ssr.log",
+                             start_hint=hint)
         wall = time.perf_counter() - t0
         print(f"t = {t:.0f} s: {st.format_fs(summary)}", flush=True)
         rows[t] = {"bishop": summary.get("bishop", {}).get("factor_of_safety", float("nan")),
-                   "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"]}
+                   "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"],
+                   "fs": summary["factor_of_safety"]}
         # Searches that leave the SRF range report its bound: below srf_min (< 1, failed) or
         # above srf_max (> 1, stable); the status column says which.
         if summary["status"] == "unstable_below_srfmin":

@@ -7,10 +7,11 @@ iterations, residual, max displacement per trial), ``summary.json`` (F_S, bracke
 Bishop F_S and circle, wall times), ``mechanism.vtu`` (incremental displacement and plastic
 shear strain at the smallest non-converged SRF).
 
-Why one FreeFEM run per F_S (not one per trial SRF): a trial costs 0.05-3 s, while starting
-FreeFEM, reading the mesh, assembling and factorising the elastic matrix costs about as much
-again; in one process the factorisation is reused by every iteration of every trial, and each
-trial warm-starts from the highest converged state. See docs/stability.md.
+Why one FreeFEM run per F_S (not one per trial SRF): a trial costs 0.01-4 s, while starting
+FreeFEM, reading the mesh, assembling and factorising the elastic matrix costs 0.5-1 s; in one
+process the factorisation is reused by every iteration of every trial. Every trial starts from
+the unloaded state (cold start), so F_S does not depend on the order of the trials; trials that
+make no progress stop early (divergence test). See docs/stability.md.
 
 Entry: ``python -m scripts.stability SCENE.yaml MESHDIR OUTDIR``.
 """
@@ -76,9 +77,9 @@ def displacement_jump(curve: Sequence[Mapping]) -> dict:
 
     ``failed_over_elastic``: max|u| of the smallest failed trial (at its iteration cap) over
     max|u| of the lowest-SRF trial (elastic or nearly so); ``converged_over_elastic``: the same
-    for the largest converged trial. Both >> 1 (the curve turns up sharply before the first
-    non-converged SRF); trials warm-start, so the failed trial's value is not above the last
-    converged one's when that trial ran from an earlier state.
+    for the largest converged trial. Both >> 1 when the curve turns up sharply before the first
+    non-converged SRF (cohesive slopes); a failed trial stopped early by the divergence test has
+    not had the iterations to run away, so its value is a lower bound.
     """
     conv = [r for r in curve if r["converged"] > 0]
     fail = [r for r in curve if r["converged"] == 0]
@@ -127,9 +128,40 @@ def bishop_for_scene(scene: Mapping, field_xy: np.ndarray | None = None,
             "method": "Bishop simplified, circular search (scripts/bishop.py)"}
 
 
+def search_start(numerics: Mapping | None, bishop: Mapping | None,
+                 hint: float | None = None) -> tuple[dict, dict]:
+    """Numerics with the SRF search's start: when ``srf_start`` is ``bishop`` (the default), at
+    ``hint`` if given (in an F_S(t) run: the SSR F_S of the nearest time already analysed), else
+    at the Bishop F if given; otherwise at ``srf_initial``.
+
+    From Bishop: first trial at F_Bishop (clamped to [srf_min, srf_max]), bracketing step
+    8 srf_tolerance doubled after each bracketing trial, so the bracket is a power of two times
+    srf_tolerance wide and bisection ends exactly at srf_tolerance. Trials start from the unloaded
+    state, so the start changes the number of trials, not F_S (docs/stability.md).
+    """
+    n = dict(numerics or {})
+    tol = float(n.get("srf_tolerance", 0.005))
+    if n.get("srf_start", "bishop") == "bishop" and hint is not None and hint > 0:
+        f = min(max(float(hint), float(n.get("srf_min", 0.2))), float(n.get("srf_max", 10.0)))
+        n["srf_initial"], n["srf_step"] = round(f, 4), 8 * tol
+        return n, {"start": "nearest_time", "srf_first": n["srf_initial"], "step": 8 * tol,
+                   "step_growth": 2.0, "extra_flags": ["-ssr.grow", "2"]}
+    if n.get("srf_start", "bishop") == "bishop" and bishop is not None and bishop.get("factor_of_safety", 0) > 0:
+        f = float(bishop["factor_of_safety"])
+        f = min(max(f, float(n.get("srf_min", 0.2))), float(n.get("srf_max", 10.0)))
+        n["srf_initial"], n["srf_step"] = round(f, 4), 8 * tol
+        return n, {"start": "bishop", "srf_first": n["srf_initial"], "step": 8 * tol, "step_growth": 2.0,
+                   "extra_flags": ["-ssr.grow", "2"]}
+    return n, {"start": "srf_initial", "srf_first": float(n.get("srf_initial", 0.8)),
+               "step": float(n.get("srf_step", 0.2)), "step_growth": 1.0, "extra_flags": []}
+
+
 def analyse(scene: Mapping, mesh_dir: Path, outdir: Path, numerics: Mapping | None = None,
-            field: Path | None = None, bishop: bool = True, log: Path | None = None) -> dict:
+            field: Path | None = None, bishop: bool = True, log: Path | None = None,
+            start_hint: float | None = None) -> dict:
     """Dry (or wet, with ``field``) SSR F_S of a scene on the mesh stage's output + Bishop.
+
+    ``start_hint``: an SRF near the expected F_S (the search starts there; see search_start).
 
     Writes ``outdir/{ssr.in, curve.csv, summary.json, mechanism.vtu}``; returns the summary.
     """
@@ -137,14 +169,19 @@ def analyse(scene: Mapping, mesh_dir: Path, outdir: Path, numerics: Mapping | No
     outdir.mkdir(parents=True, exist_ok=True)
     tags = json.loads((mesh_dir / "tags.json").read_text())
     inp = si.write_input(outdir / "ssr.in", scene, tags, str(field) if field else None)
-    summary = run_ssr(mesh_dir / "mesh.msh", inp, outdir, numerics, log=log)
-    summary["displacement_jump"] = displacement_jump(summary["curve"])
+    bish = None
     if bishop:
         xy = gam = pst = None
         if field is not None:
             data = np.loadtxt(field, skiprows=1)
             xy, gam, pst = data[:, :2], data[:, 2], data[:, 3]
-        summary["bishop"] = bishop_for_scene(scene, xy, gam, pst)
+        bish = bishop_for_scene(scene, xy, gam, pst)
+    numerics, search = search_start(numerics, bish, start_hint)
+    summary = run_ssr(mesh_dir / "mesh.msh", inp, outdir, numerics, extra=search.pop("extra_flags"), log=log)
+    summary["search"] = search
+    summary["displacement_jump"] = displacement_jump(summary["curve"])
+    if bish is not None:
+        summary["bishop"] = bish
     curve = summary.pop("curve")
     (outdir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     summary["curve"] = curve
@@ -157,7 +194,13 @@ def format_fs(summary: Mapping) -> str:
     s = (f"SSR F_S = {summary['factor_of_safety']:.4f} (converged {summary['srf_last_converged']:.4f}, "
          f"failed {summary['srf_first_failed']:.4f}; cap {c['max_iterations']} iterations, "
          f"max|dU|/max|U| < {c['tolerance']:g}, ||R||/||F|| < {c['residual_tolerance']:g}, "
-         f"bisection to {c['srf_tolerance']:g})")
+         f"bisection to {c['srf_tolerance']:g}"
+         + (f"; early failure: divergence test (min max|K^-1 R|/max|U| over {c['diverge_window']} iterations "
+               f"> {c.get('diverge_factor', 1.25):g} x the {c['diverge_window']} before)"
+            if c.get("diverge_window", 0) > 0 and not c.get("shadow", 0) else "")
+         + (f"; early failure: predicted beyond the cap (window {c['predict_window']})"
+            if c.get("predict_window", 0) > 0 and not c.get("shadow", 0) else "")
+         + f"; {c.get('start', 'warm')} start)")
     if "bishop" in summary:
         s += f"; Bishop F = {summary['bishop']['factor_of_safety']:.4f}"
     return s

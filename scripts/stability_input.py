@@ -18,9 +18,10 @@ Field file (wet case; replaces the region unit weights)::
     NV
     x  y  gamma(N/m3)  p_star(Pa)                                 # NV lines, FreeFEM vertex order
 
-with ``p_star = S_e * u_w`` the effective pore pressure entering sigma = sigma' - p_star I
-(tension positive): S_e = 1 where u_w >= 0 (Terzaghi), S_e < 1 in suction (Bishop's chi = S_e,
-equivalently Lu & Likos' suction stress sigma_s = -S_e s). Unit weight gamma = (rho_d + theta
+with ``p_star = chi * u_w`` the effective pore pressure entering sigma = sigma' - p_star I
+(tension positive): chi = 1 where u_w >= 0 (Terzaghi); in suction chi is chosen by the scene's
+``stability.suction_stress``: S_e (default; Bishop's chi = S_e, equivalently Lu & Likos' suction
+stress sigma_s = -S_e s), S = theta / theta_s, or 0. Unit weight gamma = (rho_d + theta
 rho_w) g. Displacement fixity follows from each boundary's ``side``: base fixed in x and y,
 left/right fixed in x (rollers), surface free.
 """
@@ -88,11 +89,28 @@ def unit_weight(dry_density: np.ndarray, theta: np.ndarray) -> np.ndarray:
     return (np.asarray(dry_density, float) + np.asarray(theta, float) * RHO_W) * G
 
 
-def effective_pore_pressure(psi: np.ndarray, s_e: np.ndarray) -> np.ndarray:
-    """p* = chi u_w (Pa) with chi = S_e for psi < 0 and chi = 1 for psi >= 0; u_w = gamma_w psi."""
+SUCTION_STRESS = ("effective_saturation", "saturation", "none")
+
+
+def effective_pore_pressure(psi: np.ndarray, chi_suction: np.ndarray | float) -> np.ndarray:
+    """p* = chi u_w (Pa), u_w = gamma_w psi: chi = 1 where psi >= 0, ``chi_suction`` (clipped to
+    [0, 1]) where psi < 0 (S_e, S or 0 by ``stability.suction_stress``, see :func:`suction_chi`)."""
     psi = np.asarray(psi, float)
-    chi = np.where(psi >= 0.0, 1.0, np.clip(np.asarray(s_e, float), 0.0, 1.0))
+    chi_s = np.broadcast_to(np.clip(np.asarray(chi_suction, float), 0.0, 1.0), psi.shape)
+    chi = np.where(psi >= 0.0, 1.0, chi_s)
     return chi * GAMMA_W * psi
+
+
+def suction_chi(law: str, theta: np.ndarray, theta_r: np.ndarray, theta_s: np.ndarray) -> np.ndarray:
+    """Bishop's chi in suction: S_e = (theta - theta_r) / (theta_s - theta_r), S = theta / theta_s, or 0."""
+    theta = np.asarray(theta, float)
+    if law == "effective_saturation":
+        return np.clip((theta - theta_r) / (np.asarray(theta_s) - theta_r), 0.0, 1.0)
+    if law == "saturation":
+        return np.clip(theta / np.asarray(theta_s, float), 0.0, 1.0)
+    if law == "none":
+        return np.zeros_like(theta)
+    raise ValueError(f"stability.suction_stress = {law!r}: must be one of {', '.join(SUCTION_STRESS)}")
 
 
 def write_field(path: Path, xy: np.ndarray, gamma: np.ndarray, p_star: np.ndarray) -> Path:
@@ -125,8 +143,9 @@ def wet_field(scene: Mapping, tags: Mapping, mesh_path: Path, out_path: Path,
               psi: np.ndarray, theta: np.ndarray) -> Path:
     """Field file for ``ssr.edp`` from per-vertex infiltration results (FreeFEM vertex order).
 
-    gamma = (rho_d + theta rho_w) g; p* = chi gamma_w psi with chi = S_e = (theta - theta_r) /
-    (theta_s - theta_r) of the vertex's material where psi < 0, chi = 1 where psi >= 0.
+    gamma = (rho_d + theta rho_w) g; p* = chi gamma_w psi with chi = 1 where psi >= 0 and, where
+    psi < 0, chi by the scene's ``stability.suction_stress`` (default S_e = (theta - theta_r) /
+    (theta_s - theta_r) of the vertex's material; or S = theta / theta_s; or 0).
     """
     import meshio
 
@@ -138,8 +157,9 @@ def wet_field(scene: Mapping, tags: Mapping, mesh_path: Path, out_path: Path,
     th_r = np.array([mt["hydraulic"]["theta_r"] for mt in mats], float)
     th_s = np.array([mt["hydraulic"]["theta_s"] for mt in mats], float)
     theta = np.asarray(theta, float)
-    s_e = np.clip((theta - th_r) / (th_s - th_r), 0.0, 1.0)
-    return write_field(out_path, m.points, unit_weight(rho_d, theta), effective_pore_pressure(psi, s_e))
+    law = scene.get("stability", {}).get("suction_stress", "effective_saturation")
+    chi = suction_chi(law, theta, th_r, th_s)
+    return write_field(out_path, m.points, unit_weight(rho_d, theta), effective_pore_pressure(psi, chi))
 
 
 def numerics_flags(numerics: Mapping | None) -> list[str]:
@@ -148,7 +168,7 @@ def numerics_flags(numerics: Mapping | None) -> list[str]:
     mapping = {"srf_initial": "-ssr.srf0", "srf_step": "-ssr.step", "srf_tolerance": "-ssr.srftol",
                "max_iterations": "-ssr.maxit", "tolerance": "-ssr.tol",
                "residual_tolerance": "-ssr.rtol", "srf_min": "-ssr.srfmin", "srf_max": "-ssr.srfmax",
-               "predict_window": "-ssr.predict"}
+               "predict_window": "-ssr.predict", "diverge_window": "-ssr.diverge"}
     flags: list[str] = []
     for key, flag in mapping.items():
         if key in n:

@@ -3,7 +3,7 @@
 
 FreeFEM tests skip when FreeFem++-nw is missing and fail under CI=true (conftest.require).
 Meshes are made here with scripts.stability.build_section_mesh (the mesh stage at a given size).
-Run time on 2 shared cores: about 2 minutes (each SSR F_S 8-25 s on meshes of 300-700 nodes).
+Run time on 2 shared cores: about 2 minutes (each SSR F_S 2-10 s on meshes of 300-800 nodes).
 """
 from __future__ import annotations
 
@@ -54,6 +54,24 @@ def test_effective_pore_pressure_and_unit_weight():
     p = si.effective_pore_pressure(psi, se)
     assert np.allclose(p, [0.3 * -2.0 * si.GAMMA_W, 0.8 * -0.5 * si.GAMMA_W, 0.0, 1.5 * si.GAMMA_W])
     assert np.allclose(si.unit_weight(1600.0, np.array([0.05, 0.38])), [(1600 + 50) * 9.81, (1600 + 380) * 9.81])
+
+
+def test_suction_stress_laws():
+    # stability.suction_stress: chi in suction is S_e, S = theta/theta_s or 0; chi = 1 where psi >= 0.
+    theta = np.array([0.05, 0.2, 0.38, 0.38])
+    psi = np.array([-1.0, -0.2, -0.01, 0.3])
+    th_r, th_s = 0.05, 0.38
+    se = si.suction_chi("effective_saturation", theta, th_r, th_s)
+    s = si.suction_chi("saturation", theta, th_r, th_s)
+    assert np.allclose(se, [0.0, 0.15 / 0.33, 1.0, 1.0]) and np.allclose(s, [0.05 / 0.38, 0.2 / 0.38, 1.0, 1.0])
+    assert np.allclose(si.suction_chi("none", theta, th_r, th_s), 0.0)
+    # dry sand at theta_r: no suction stress with S_e, S * s = 0.1316 * 9.81 kPa with S
+    p_s = si.effective_pore_pressure(psi, s)
+    assert math.isclose(p_s[0], -0.05 / 0.38 * si.GAMMA_W, rel_tol=1e-12) and p_s[3] == 0.3 * si.GAMMA_W
+    p_none = si.effective_pore_pressure(psi, si.suction_chi("none", theta, th_r, th_s))
+    assert np.all(p_none[:3] == 0.0) and p_none[3] == 0.3 * si.GAMMA_W
+    with pytest.raises(ValueError, match="suction_stress"):
+        si.suction_chi("bishop", theta, th_r, th_s)
 
 
 def test_numerics_flags_from_schema_keys():
@@ -153,6 +171,46 @@ def test_ssr_griffiths_lane_example1(freefem, tmp_path):
     d = np.hypot(*(cen[g >= np.quantile(g, 0.95)] - [c.xc, c.yc]).T)
     print(f"mechanism: distance to the Bishop centre {d.mean():.2f} +- {d.std():.2f} m, R = {c.r:.2f} m")
     assert abs(d.mean() - c.r) < 1.5 and d.std() < 1.5
+
+
+def test_ssr_path_independent_and_criterion_recorded(freefem, tmp_path):
+    """Cold start: F_S does not depend on where the search starts (default 0.8 + 0.2 steps against
+    a Bishop-style start at 1.378 with steps 0.04 doubling), within srf_tolerance; every curve.csv
+    row and summary.json state the criterion, early stop included."""
+    case = REF["griffiths_lane_ex1"]
+    info = st.build_section_mesh(case["scene"], tmp_path / "mesh", 1.0)
+    inp = si.write_input(tmp_path / "ssr.in", case["scene"], info["tags"])
+    a = st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / "a", extra=["-ssr.vtk", "0"])
+    b = st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / "b", {"srf_initial": 1.378, "srf_step": 0.04},
+                   extra=["-ssr.vtk", "0", "-ssr.grow", "2"])
+    print(st.format_fs(a), "|", st.format_fs(b))
+    assert abs(a["factor_of_safety"] - b["factor_of_safety"]) <= 0.005 + 1e-9
+    for s in (a, b):
+        c = s["criterion"]
+        # the divergence test is off by default (it cut a wet Park trial that converges in 491
+        # iterations: docs/stability.md); the failure is then non-convergence within the cap only
+        assert c["start"] == "cold" and c["diverge_window"] == 0 and "diverge_window" not in c["failure"]
+        for r in s["curve"]:
+            assert r["max_iterations"] == 500 and r["tolerance"] == 1e-4 and r["diverge_window"] == 0
+            assert r["start"] == 0 and r["stopped_by"] in (0, 1)
+            assert (r["stopped_by"] == 0) == (r["converged"] == 1)
+
+
+def test_divergence_test_never_cuts_a_converging_trial(freefem, tmp_path):
+    """Shadow mode on the cohesionless slope (whose failed trials the test catches): the test is
+    evaluated but the trials run to the cap; no trial where it fired converged, and it fired."""
+    case = REF["infinite_slope"]
+    s = ssr_case("infinite_slope", tmp_path, {"srf_initial": 1.6, "srf_step": 0.04, "diverge_window": 50})
+    assert s["status"] == "ok"
+    d = tmp_path / "shadow"
+    s2 = st.run_ssr(tmp_path / "mesh" / "mesh.msh", tmp_path / "ssr" / "ssr.in", d,
+                    {"srf_initial": 1.6, "srf_step": 0.04, "diverge_window": 50},
+                    extra=["-ssr.shadow", "1", "-ssr.vtk", "0"])
+    fired = [r for r in s2["curve"] if r["early_iteration"] > 0]
+    print([(r["srf"], r["early_iteration"], r["converged"], r["iterations"]) for r in s2["curve"]])
+    assert fired and not any(r["converged"] for r in fired)
+    assert all(r["iterations"] == 500 for r in fired)
+    assert s2["factor_of_safety"] == pytest.approx(s["factor_of_safety"], abs=0.005 + 1e-9)
 
 
 def test_ssr_griffiths_lane_example2(freefem, tmp_path):

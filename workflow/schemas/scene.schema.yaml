@@ -284,6 +284,16 @@ properties:
     default: {}
     description: "Strength-reduction (SSR) numerics (FreeFEM)."
     properties:
+      suction_stress:
+        type: string
+        enum: [effective_saturation, saturation, none]
+        default: effective_saturation
+        description: >
+          Effective stress where the pore pressure u_w < 0 (sigma' = sigma - chi u_w, tension
+          positive; chi = 1 where u_w >= 0): effective_saturation = Bishop with chi = S_e
+          (Lu & Likos' suction stress -S_e s); saturation = Bishop with chi = S = theta / theta_s
+          (the degree of saturation; dry soil at theta_r keeps a suction stress); none = chi = 0
+          in suction (only positive pore pressure counts).
       srf_initial: {type: number, exclusiveMinimum: 0, default: 0.8, description: "First strength reduction factor tried (-).", maximum: 100}
       srf_step: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Bracketing step in SRF (-).", maximum: 10}
       srf_tolerance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Bisection stops when the bracket is this narrow (-).", maximum: 1.0}
@@ -293,6 +303,8 @@ properties:
       srf_min: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.2, description: "Below this SRF the slope is reported unstable as built (-)."}
       srf_max: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 10.0, description: "Above this SRF the search stops: no failure found (-)."}
       predict_window: {type: integer, minimum: 0, maximum: 1000, default: 0, description: "Iterations of the early non-convergence prediction; 0 = off (faster, lower F_S)."}
+      diverge_window: {type: integer, minimum: 0, maximum: 1000, default: 0, description: "Window (iterations) of the divergence test: a trial stops as not converged when the smallest unrelaxed increment max|K^-1 R|/max|U| of the last window exceeds 1.25 times that of the window before; 0 = off (the default: every failed trial runs to max_iterations; the test cut a Park wet trial that converges in 491 iterations)."}
+      srf_start: {type: string, enum: [bishop, srf_initial], default: bishop, description: "Where the SRF search starts: bishop = in F_S(t) at the SSR F_S of the nearest time already analysed, else at the Bishop cross-check's F (computed first), step 8 srf_tolerance doubling until bracketed; srf_initial = at srf_initial with steps srf_step. Trials start from the unloaded state, so F_S does not depend on this (within srf_tolerance), only the number of trials."}
       scan_times: {type: integer, minimum: 2, maximum: 1000, default: 8, description: "Infiltration times of the coarse F_S(t) scan."}
       time_tolerance: {type: number, exclusiveMinimum: 0, default: 60.0, description: "Bisection in time stops when the F_S = 1 crossing is bracketed this tightly (s).", maximum: 1.0e+6}
       field_interval: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6, default: 600.0, description: "Spacing (s) of the infiltration snapshots from which F_S(t) is evaluated (linear in time between them)."}
