@@ -22,7 +22,10 @@ Outputs: ``benchmarks/results/sph_dam_break.json`` and ``.csv`` (and ``sph_visco
 Working files go to ``build/sph-bench/``. Not a test: nothing here asserts a wall time.
 
 Usage: ``python benchmarks/sph_dam_break.py [--dx 0.04 0.03 0.02 0.015] [--threads 2]
-[--viscous] [--pysph] [--pysph-dx 0.03]``
+[--repeats 3] [--viscous] [--pysph] [--pysph-dx 0.03]``
+
+Timings on shared cores are noisy: each spacing runs ``--repeats`` times (median wall time
+reported, every repeat listed); the PySPH ratio uses that median.
 """
 from __future__ import annotations
 
@@ -94,16 +97,24 @@ def run_case(case: Path, out: Path, threads: int) -> tuple[dict, dict]:
     return metrics, {k: data[k] for k in data.dtype.names}
 
 
-def sph_resolutions(dxs: list[float], threads: int) -> list[dict]:
+def sph_resolutions(dxs: list[float], threads: int, repeats: int = 1) -> list[dict]:
+    """Each spacing ``repeats`` times (the run is deterministic: only the timing varies); the
+    row reports the run with the median wall time and lists every repeat's particle-steps/s."""
     rows = []
     for dx in dxs:
-        m, s = run_case(write_dam_break(WORK / f"dam_{dx:g}", dx, T_END), WORK / f"dam_{dx:g}" / "out", threads)
+        case = write_dam_break(WORK / f"dam_{dx:g}", dx, T_END)
+        runs = [run_case(case, WORK / f"dam_{dx:g}" / "out", threads) for _ in range(repeats)]
+        order = sorted(range(len(runs)), key=lambda k: runs[k][0]["wall_time_s"])
+        m, s = runs[order[len(order) // 2]]
         e = front_errors(s["t"], s["front"], s["max_height"])
+        pss = [r[0]["particle_steps_per_s"] for r in runs]
         row = {"code": "slidechain-sph", "dx": dx, "particles": m["particles"], "wall_particles": m["wall_particles"],
                "steps": m["steps"], "wall_time_s": m["wall_time_s"], "particle_steps_per_s": m["particle_steps_per_s"],
-               "threads": threads, "t_end": m["t_end"], **e}
-        print(f"sph dx={dx:g}: N={row['particles']} steps={row['steps']} wall={row['wall_time_s']:.2f}s "
-              f"{row['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s front RMS {100 * e['front_rms']:.1f}% "
+               "threads": threads, "t_end": m["t_end"], "repeats": repeats,
+               "particle_steps_per_s_all": pss, "wall_time_s_all": [r[0]["wall_time_s"] for r in runs], **e}
+        print(f"sph dx={dx:g}: N={row['particles']} steps={row['steps']} wall={row['wall_time_s']:.2f}s (median of "
+              f"{repeats}) {row['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s "
+              f"[{' '.join(f'{p / 1e6:.2f}' for p in pss)}] front RMS {100 * e['front_rms']:.1f}% "
               f"height RMS {100 * e['height_rms']:.1f}%", flush=True)
         rows.append(row)
     return rows
@@ -215,6 +226,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, nargs="+", default=[0.04, 0.03, 0.02, 0.015])
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeats", type=int, default=3, help="runs per spacing; the median wall time is reported")
     ap.add_argument("--viscous", action="store_true", help="also measure the viscous time-step trade-off")
     ap.add_argument("--pysph", action="store_true", help="also run PySPH's dam_break_2d (slow, minutes)")
     ap.add_argument("--pysph-dx", type=float, default=0.03)
@@ -224,10 +236,11 @@ def main() -> None:
         raise SystemExit(f"{BINARY} missing: build with cmake -S sph -B build/sph -G Ninja && cmake --build build/sph")
     WORK.mkdir(parents=True, exist_ok=True)
     RESULTS.mkdir(parents=True, exist_ok=True)
-    rows = sph_resolutions(sorted(args.dx, reverse=True), args.threads)
+    load_start = os.getloadavg()
+    rows = sph_resolutions(sorted(args.dx, reverse=True), args.threads, args.repeats)
     result = {"machine": platform.node(), "cpus": os.cpu_count(), "threads": args.threads,
               "omp_wait_policy": os.environ.get("OMP_WAIT_POLICY", "PASSIVE (slidechain-sph default)"),
-              "load_average_at_start": os.getloadavg(),
+              "load_average_at_start": load_start,
               "t_end_s": T_END, "front_reference": "Martin & Moyce 1952, T <= 3",
               "sph": rows, "scaling_slope_cost_per_step_vs_particles": scaling_slope(rows) if len(rows) > 1 else None}
     if args.pysph:
@@ -235,7 +248,7 @@ def main() -> None:
         if peer is not None:
             same = [r for r in rows if abs(r["dx"] - args.pysph_dx) < 1e-12]
             if not same:
-                same = sph_resolutions([args.pysph_dx], args.threads)
+                same = sph_resolutions([args.pysph_dx], args.threads, args.repeats)
                 rows.extend(same)
             result["pysph"] = peer
             result["wall_time_ratio_pysph_over_sph"] = peer["wall_time_s"] / same[0]["wall_time_s"]
@@ -250,6 +263,7 @@ def main() -> None:
             w = csv.DictWriter(f, fieldnames=list(result["viscous_tradeoff"][0]))
             w.writeheader()
             w.writerows(result["viscous_tradeoff"])
+    result["load_average_at_end"] = os.getloadavg()
     (RESULTS / f"{args.output_name}.json").write_text(json.dumps(result, indent=1))
     keys = ["code", "dx", "particles", "wall_particles", "steps", "wall_time_s", "particle_steps_per_s", "threads",
             "front_rms", "height_rms"]

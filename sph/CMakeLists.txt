@@ -20,7 +20,7 @@ add_library(slidechain_sph
   src/output.cpp)
 target_include_directories(slidechain_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slidechain_sph PUBLIC OpenMP::OpenMP_CXX)
-target_compile_options(slidechain_sph PRIVATE -Wall -Wextra)
+target_compile_options(slidechain_sph PRIVATE -Wall -Wextra -fno-math-errno)
 
 add_executable(slidechain-sph app/main.cpp)
 target_link_libraries(slidechain-sph PRIVATE slidechain_sph)

@@ -58,8 +58,16 @@ void CellList::build(const Grid& g, const double* x, const double* y, size_t n) 
     ++start_[c + 1];
   }
   for (size_t c = 0; c < nc; ++c) start_[c + 1] += start_[c];
-  std::vector<int32_t> fill(start_.begin(), start_.end() - 1);
-  for (size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<int32_t>(i);
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<int32_t>(i);
+}
+
+void CellList::points_sorted() {
+  const size_t n = order_.size();
+  std::vector<int32_t> c(n);
+  for (size_t k = 0; k < n; ++k) c[k] = cell_of_[order_[k]];
+  cell_of_.swap(c);
+  for (size_t k = 0; k < n; ++k) order_[k] = static_cast<int32_t>(k);
 }
 
 std::vector<std::pair<int, int>> cell_list_pairs(const Grid& g, const double* x, const double* y,

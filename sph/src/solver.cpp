@@ -1,7 +1,5 @@
 #include "slidechain_sph/solver.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <cmath>
@@ -12,8 +10,17 @@ namespace slidechain::sph {
 
 namespace {
 constexpr size_t kBlock = 2048;
-// loops shorter than this run serially: thread start-up and barriers cost more than they save
-constexpr size_t kParallelMin = 1500;
+// Loops shorter than these run serially: waking the threads for a parallel region costs about
+// 5 us (OMP_WAIT_POLICY=PASSIVE, measured on the 2-core machine), i.e. some 4000 elements of a
+// streaming loop but only ~200 particles of a loop over neighbours.
+constexpr size_t kParallelMin = 4096;
+// The step's loops run on a WorkPool (pool.hpp) in chunks claimed one at a time: 64 particles
+// of a loop over neighbours (~10 us of work), 4096 elements of a streaming loop (shorter loops
+// run on the calling thread alone). Every particle writes only its own results (gather) and
+// reductions are combined per chunk in chunk order, so the output does not depend on the
+// thread count or on which thread ran which chunk.
+constexpr size_t kChunk = 64;
+constexpr size_t kStream = 4096;
 
 template <class T>
 void permute(std::vector<T>& a, const std::vector<int32_t>& order, std::vector<T>& tmp) {
@@ -41,7 +48,8 @@ double block_sum(size_t n, const double* a) {
 }
 
 Solver::Solver(const Case& c, const InputParticles& in)
-    : c_(c), kernel_(c.h_factor * c.dx), dx_(c.dx) {
+    : c_(c), kernel_(c.h_factor * c.dx), dx_(c.dx), pool_(std::make_unique<WorkPool>()) {
+  r2buf_.resize(pool_->threads());
   R_ = kernel_.support();
   eta2_ = 0.01 * kernel_.h * kernel_.h;
   const double g = std::hypot(c_.gx, c_.gy);
@@ -71,7 +79,7 @@ Solver::Solver(const Case& c, const InputParticles& in)
   generate_wall_particles(c_.polylines, dx_, layers, c_.periodic_x, c_.periodic_x0, c_.periodic_x1, w_.x, w_.y,
                           w_.nx, w_.ny, w_.dist);
   const size_t nw = w_.size();
-  w_.p.assign(nw, 0); w_.rho.assign(nw, c_.rho0); w_.ug.assign(nw, 0); w_.vg.assign(nw, 0);
+  w_.p.assign(nw, 0); w_.pr.assign(nw, 0); w_.rho.assign(nw, c_.rho0); w_.ug.assign(nw, 0); w_.vg.assign(nw, 0);
   if (c_.periodic_x)
     for (size_t i = 0; i < n; ++i)
       if (f_.x[i] < c_.periodic_x0 || f_.x[i] >= c_.periodic_x1)
@@ -99,13 +107,15 @@ Solver::Solver(const Case& c, const InputParticles& in)
   }
   f_.V.resize(n);
   f_.P.resize(n);
+  f_.rr.resize(n);
   for (size_t i = 0; i < n; ++i) {
     f_.V[i] = f_.m[i] / f_.rho[i];
     f_.P[i] = f_.p[i] / (f_.rho[i] * f_.rho[i]);
+    f_.rr[i] = f_.rho[i] / f_.rho0[i];
   }
 
   // domain and grid
-  double dom[4];
+  double dom[4] = {0.0, 0.0, 0.0, 0.0};
   if (c_.has_domain) {
     std::copy(c_.domain, c_.domain + 4, dom);
   } else {
@@ -130,10 +140,9 @@ Solver::Solver(const Case& c, const InputParticles& in)
   {
     const std::vector<int32_t> order = wall_cells_.order();
     std::vector<double> tmp;
-    for (auto* a : {&w_.x, &w_.y, &w_.nx, &w_.ny, &w_.dist, &w_.p, &w_.rho, &w_.ug, &w_.vg}) permute(*a, order, tmp);
+    for (auto* a : {&w_.x, &w_.y, &w_.nx, &w_.ny, &w_.dist, &w_.p, &w_.pr, &w_.rho, &w_.ug, &w_.vg}) permute(*a, order, tmp);
     wall_cells_.build(grid_, w_.x.data(), w_.y.data(), nw);
   }
-  wall_flag_.assign(nw, 0);
   remove_escaped();
 }
 
@@ -146,7 +155,7 @@ void Solver::remove_escaped() {
     if (!in) continue;
     if (k != i) {
       for (auto* a : {&f_.x, &f_.y, &f_.u, &f_.v, &f_.rho, &f_.p, &f_.mu, &f_.gd, &f_.S, &f_.rho0, &f_.m, &f_.ax,
-                      &f_.ay, &f_.drho, &f_.V, &f_.P})
+                      &f_.ay, &f_.drho, &f_.V, &f_.P, &f_.rr})
         (*a)[k] = (*a)[i];
       f_.id[k] = f_.id[i];
     }
@@ -155,7 +164,7 @@ void Solver::remove_escaped() {
   if (k != n) {
     removed_ += static_cast<long>(n - k);
     for (auto* a : {&f_.x, &f_.y, &f_.u, &f_.v, &f_.rho, &f_.p, &f_.mu, &f_.gd, &f_.S, &f_.rho0, &f_.m, &f_.ax,
-                    &f_.ay, &f_.drho, &f_.V, &f_.P})
+                    &f_.ay, &f_.drho, &f_.V, &f_.P, &f_.rr})
       a->resize(k);
     f_.id.resize(k);
   }
@@ -168,137 +177,182 @@ void Solver::build_neighbours() {
   bool identity = true;
   for (size_t k = 0; k < n && identity; ++k) identity = order[k] == static_cast<int32_t>(k);
   if (!identity) {
-    const std::vector<int32_t> ord = order;
+    const std::vector<int32_t>& ord = order;
     std::vector<double>* arrays[] = {&f_.x, &f_.y, &f_.u, &f_.v, &f_.rho, &f_.p, &f_.mu, &f_.gd, &f_.S, &f_.rho0,
-                                     &f_.m, &f_.ax, &f_.ay, &f_.drho, &f_.V, &f_.P};
+                                     &f_.m, &f_.ax, &f_.ay, &f_.drho, &f_.V, &f_.P, &f_.rr};
     constexpr int na = sizeof(arrays) / sizeof(arrays[0]);
     scratch_.resize(na);
+    for (int a = 0; a < na; ++a) scratch_[a].resize(n);
     perm_tmp_.resize(n);
-#pragma omp parallel if (n > kParallelMin)
-    {
+    pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t, int) {
       for (int a = 0; a < na; ++a) {
-#pragma omp single
-        scratch_[a].resize(n);
-        const std::vector<double>& src = *arrays[a];
-        std::vector<double>& dst = scratch_[a];
-#pragma omp for schedule(static)
-        for (size_t k = 0; k < n; ++k) dst[k] = src[ord[k]];
+        const double* src = arrays[a]->data();
+        double* dst = scratch_[a].data();
+        for (size_t k = b_; k < e_; ++k) dst[k] = src[ord[k]];
       }
-#pragma omp for schedule(static)
-      for (size_t k = 0; k < n; ++k) perm_tmp_[k] = f_.id[ord[k]];
-    }
+      for (size_t k = b_; k < e_; ++k) perm_tmp_[k] = f_.id[ord[k]];
+    });
     for (int a = 0; a < na; ++a) arrays[a]->swap(scratch_[a]);
     f_.id.swap(perm_tmp_);
-    fluid_cells_.build(grid_, f_.x.data(), f_.y.data(), n);
+    fluid_cells_.points_sorted();  // same buckets, now in place
   }
   const double R2 = R_ * R_;
-  const std::vector<int32_t>& fstart = fluid_cells_.cell_start();
-  const std::vector<int32_t>& wstart = wall_cells_.cell_start();
-  const std::vector<int32_t>& worder = wall_cells_.order();
+  const int32_t* fstart = fluid_cells_.cell_start().data();
+  const int32_t* wstart = wall_cells_.cell_start().data();
+  const int32_t* fcell = fluid_cells_.cell_of().data();
   const int nx = grid_.nx, ny = grid_.ny;
   const bool per = grid_.periodic_x;
   const int reach = grid_.reach;
   const bool normals = walls_have_normals_ && !w_.nx.empty();
+  const double cF = kernel_.cF, hinv2 = 0.5 * kernel_.inv_h;
   const auto& K = kernel_;
-  for (;;) {
-    ff_.resize(n * cap_ff_);
-    fw_.resize(n * cap_fw_);
-    nff_.assign(n, 0);
-    nfw_.assign(n, 0);
-    int maxff = 0, maxfw = 0;
-#pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(max : maxff, maxfw)
-    for (size_t i = 0; i < n; ++i) {
-      const double xi = f_.x[i], yi = f_.y[i];
-      const int cx = grid_.cx(xi), cy = grid_.cy(yi);
-      int cf = 0, cw = 0;
-      PairF* pf = &ff_[i * cap_ff_];
-      PairF* pw = &fw_[i * cap_fw_];
-      // candidate ranges: one contiguous run of cells per row (single cells when periodic)
-      int rb[25], re[25], wb[25], we[25], nr = 0;
-      for (int jy = cy - reach; jy <= cy + reach; ++jy) {
-        if (jy < 0 || jy >= ny) continue;
-        if (!per) {
-          const int c0 = jy * nx + std::max(cx - reach, 0), c1 = jy * nx + std::min(cx + reach, nx - 1);
-          rb[nr] = fstart[c0]; re[nr] = fstart[c1 + 1];
-          wb[nr] = wstart[c0]; we[nr] = wstart[c1 + 1];
+  const double* fx = f_.x.data();
+  const double* fy = f_.y.data();
+  const double* wx = w_.x.data();
+  const double* wy = w_.y.data();
+  const double* wnx = normals ? w_.nx.data() : nullptr;
+  const double* wny = normals ? w_.ny.data() : nullptr;
+  // Candidate cell runs around cell (cx, cy): one contiguous run of cells per row (single cells
+  // when periodic); c0[r]..c1[r] are cell indices. (Dropping the end cells that lie out of
+  // reach saves 14 % of the candidates but costs more in mispredicted branches: measured.)
+  auto ranges = [&](int cx, int cy, int* c0, int* c1) {
+    int nr = 0;
+    for (int jy = cy - reach; jy <= cy + reach; ++jy) {
+      if (jy < 0 || jy >= ny) continue;
+      if (!per) {
+        c0[nr] = jy * nx + std::max(cx - reach, 0);
+        c1[nr] = jy * nx + std::min(cx + reach, nx - 1);
+        ++nr;
+      } else {
+        for (int k = -reach; k <= reach; ++k) {
+          const int c = jy * nx + ((cx + k) % nx + nx) % nx;
+          c0[nr] = c; c1[nr] = c;
           ++nr;
-        } else {
-          for (int k = -reach; k <= reach; ++k) {
-            const int c = jy * nx + ((cx + k) % nx + nx) % nx;
-            rb[nr] = fstart[c]; re[nr] = fstart[c + 1];
-            wb[nr] = wstart[c]; we[nr] = wstart[c + 1];
-            ++nr;
+        }
+      }
+    }
+    return nr;
+  };
+  // Candidates are compacted without branches (a kept one advances the write position; the
+  // spare slot at the end of each list absorbs writes beyond the capacity); r^2 is parked in a
+  // per-thread buffer and F = (dW/dr) / r = cF (1 - q/2)^3 computed for the kept ones only.
+  auto finish = [cF, hinv2](PairF* pp, const double* r2, int cnt) {
+    for (int k = 0; k < cnt; ++k) {
+      const double b = 1.0 - std::sqrt(r2[k]) * hinv2;
+      pp[k].F = static_cast<float>(cF * b * b * b);
+    }
+  };
+  for (;;) {
+    const int sff = cap_ff_ + 1, sfw = cap_fw_ + 1;
+    ff_.resize(n * sff);
+    fw_.resize(n * sfw);
+    fw_W_.resize(n * sfw);
+    nff_.resize(n);
+    nfw_.resize(n);
+    const size_t nch = WorkPool::chunks(n, kChunk);
+    chunk_max_.assign(2 * nch, 0);
+    const size_t r2need = std::max(cap_ff_, cap_fw_) + 1;
+    for (auto& b : r2buf_) if (b.size() < r2need) b.resize(r2need);
+    pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t ch, int tid) {
+      double* r2b = r2buf_[tid].data();
+      int mff = 0, mfw = 0;
+      for (size_t i = b_; i < e_; ++i) {
+        const double xi = fx[i], yi = fy[i];
+        const int c = fcell[i];
+        const int cy = c / nx, cx = c - cy * nx;
+        int c0[25], c1[25];
+        const int nr = ranges(cx, cy, c0, c1);
+        const int ii = static_cast<int>(i);
+        const int capf = cap_ff_, capw = cap_fw_;
+        PairF* pf = &ff_[i * sff];
+        int cf = 0;
+        for (int r = 0; r < nr; ++r) {
+          for (int j = fstart[c0[r]], e = fstart[c1[r] + 1]; j < e; ++j) {
+            const double ddx = per ? grid_.wrap_dx(xi - fx[j]) : xi - fx[j], ddy = yi - fy[j];
+            const double r2 = ddx * ddx + ddy * ddy;
+            const int slot = cf < capf ? cf : capf;
+            pf[slot].j = j;
+            pf[slot].dx = static_cast<float>(ddx);
+            pf[slot].dy = static_cast<float>(ddy);
+            r2b[slot] = r2;
+            cf += (r2 < R2) & (j != ii);
           }
         }
-      }
-      for (int r = 0; r < nr; ++r) {
-        for (int j = rb[r]; j < re[r]; ++j) {
-          const double ddx = per ? grid_.wrap_dx(xi - f_.x[j]) : xi - f_.x[j], ddy = yi - f_.y[j];
-          const double r2 = ddx * ddx + ddy * ddy;
-          if (r2 >= R2 || j == static_cast<int>(i)) continue;
-          if (cf < cap_ff_) pf[cf] = {j, static_cast<float>(ddx), static_cast<float>(ddy),
-                                      static_cast<float>(K.F(std::sqrt(r2)))};
-          ++cf;
+        finish(pf, r2b, std::min(cf, capf));
+        PairF* pw = &fw_[i * sfw];
+        int cw = 0;
+        for (int r = 0; r < nr; ++r) {
+          for (int j = wstart[c0[r]], e = wstart[c1[r] + 1]; j < e; ++j) {
+            const double ddx = per ? grid_.wrap_dx(xi - wx[j]) : xi - wx[j], ddy = yi - wy[j];
+            const double r2 = ddx * ddx + ddy * ddy;
+            // a wall particle acts only on fluid in front of it (on the side its normal points
+            // to): fluid that has run off the end of a terrain polyline falls past it freely
+            const bool front = !normals || !(ddx * wnx[j] + ddy * wny[j] < 0.0);
+            const int slot = cw < capw ? cw : capw;
+            pw[slot].j = j;
+            pw[slot].dx = static_cast<float>(ddx);
+            pw[slot].dy = static_cast<float>(ddy);
+            r2b[slot] = r2;
+            cw += (r2 < R2) & front;
+          }
         }
-        for (int s = wb[r]; s < we[r]; ++s) {
-          const int j = worder[s];
-          const double ddx = per ? grid_.wrap_dx(xi - w_.x[j]) : xi - w_.x[j], ddy = yi - w_.y[j];
-          const double r2 = ddx * ddx + ddy * ddy;
-          if (r2 >= R2) continue;
-          // a wall particle acts only on fluid in front of it (on the side its normal points
-          // to): fluid that has run off the end of a terrain polyline falls past it freely
-          if (normals && ddx * w_.nx[j] + ddy * w_.ny[j] < 0.0) continue;
-          if (cw < cap_fw_) pw[cw] = {j, static_cast<float>(ddx), static_cast<float>(ddy),
-                                      static_cast<float>(K.F(std::sqrt(r2)))};
-          ++cw;
-        }
+        finish(pw, r2b, std::min(cw, capw));
+        float* pWw = &fw_W_[i * sfw];
+        for (int k = 0, e = std::min(cw, capw); k < e; ++k) pWw[k] = static_cast<float>(K.W(std::sqrt(r2b[k])));
+        nff_[i] = cf;
+        nfw_[i] = cw;
+        mff = std::max(mff, cf);
+        mfw = std::max(mfw, cw);
       }
-      nff_[i] = cf;
-      nfw_[i] = cw;
-      maxff = std::max(maxff, cf);
-      maxfw = std::max(maxfw, cw);
+      chunk_max_[2 * ch] = mff;
+      chunk_max_[2 * ch + 1] = mfw;
+    });
+    int maxff = 0, maxfw = 0;
+    for (size_t ch = 0; ch < nch; ++ch) {
+      maxff = std::max(maxff, chunk_max_[2 * ch]);
+      maxfw = std::max(maxfw, chunk_max_[2 * ch + 1]);
     }
     if (maxff <= cap_ff_ && maxfw <= cap_fw_) break;
     cap_ff_ = std::max(cap_ff_, maxff + 8);
     cap_fw_ = std::max(cap_fw_, maxfw + 8);
   }
-  // active walls: those with at least one fluid neighbour
-  std::fill(wall_flag_.begin(), wall_flag_.end(), 0);
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < nfw_[i]; ++k) wall_flag_[fw_[i * cap_fw_ + k].j] = 1;
+  stride_ff_ = cap_ff_ + 1;
+  stride_fw_ = cap_fw_ + 1;
+  // Active walls (those with a fluid neighbour) and their fluid lists: the transpose of the
+  // fluid -> wall lists (the same pairs under the same one-sided rule, r_w - r_f = -(r_f - r_w)
+  // exactly); visiting the fluid in index order gives each wall its neighbours in increasing
+  // index order, the order a search around the wall would give.
+  const size_t nwall = w_.size();
+  wall_slot_.assign(nwall, -1);
+  std::vector<int32_t>& cnt = perm_tmp_;  // free again here
+  cnt.assign(nwall, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const PairF* pw = &fw_[i * stride_fw_];
+    for (int k = 0, e = nfw_[i]; k < e; ++k) ++cnt[pw[k].j];
+  }
   active_walls_.clear();
-  for (size_t w = 0; w < wall_flag_.size(); ++w)
-    if (wall_flag_[w]) active_walls_.push_back(static_cast<int32_t>(w));
-  const size_t na = active_walls_.size();
-  for (;;) {
-    wf_.resize(na * cap_wf_);
-    wf_W_.resize(na * cap_wf_);
-    nwf_.assign(na, 0);
-    int maxwf = 0;
-#pragma omp parallel for schedule(static) if (na > kParallelMin) reduction(max : maxwf)
-    for (size_t a = 0; a < na; ++a) {
-      const int w = active_walls_[a];
-      const double xw = w_.x[w], yw = w_.y[w];
-      int cnt = 0;
-      PairF* pp = &wf_[a * cap_wf_];
-      float* pW = &wf_W_[a * cap_wf_];
-      fluid_cells_.for_each_candidate(xw, yw, [&](int j) {
-        const double ddx = grid_.wrap_dx(xw - f_.x[j]), ddy = yw - f_.y[j];
-        const double r2 = ddx * ddx + ddy * ddy;
-        if (r2 >= R2) return;
-        if (normals && ddx * w_.nx[w] + ddy * w_.ny[w] > 0.0) return;  // same rule as above
-        if (cnt < cap_wf_) {
-          const double r = std::sqrt(r2);
-          pp[cnt] = {j, static_cast<float>(ddx), static_cast<float>(ddy), 0.f};
-          pW[cnt] = static_cast<float>(K.W(r));
-        }
-        ++cnt;
-      });
-      nwf_[a] = cnt;
-      maxwf = std::max(maxwf, cnt);
+  int maxwf = 0;
+  for (size_t w = 0; w < nwall; ++w)
+    if (cnt[w] > 0) {
+      wall_slot_[w] = static_cast<int32_t>(active_walls_.size());
+      active_walls_.push_back(static_cast<int32_t>(w));
+      maxwf = std::max(maxwf, cnt[w]);
     }
-    if (maxwf <= cap_wf_) break;
-    cap_wf_ = maxwf + 8;
+  if (maxwf > cap_wf_) cap_wf_ = maxwf + 8;
+  stride_wf_ = cap_wf_ + 1;
+  const size_t na = active_walls_.size();
+  wf_.resize(na * stride_wf_);
+  wf_W_.resize(na * stride_wf_);
+  nwf_.assign(na, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const PairF* pw = &fw_[i * stride_fw_];
+    const float* pW = &fw_W_[i * stride_fw_];
+    for (int k = 0, e = nfw_[i]; k < e; ++k) {
+      const int32_t a = wall_slot_[pw[k].j];
+      const size_t at = a * static_cast<size_t>(stride_wf_) + nwf_[a]++;
+      wf_[at] = {static_cast<int32_t>(i), -pw[k].dx, -pw[k].dy, 0.f};
+      wf_W_[at] = pW[k];
+    }
   }
 }
 
@@ -307,43 +361,44 @@ void Solver::wall_velocity(const std::vector<double>& u, const std::vector<doubl
   const bool normals = walls_have_normals_;
   const WallBC bc = c_.wall_bc;
   const double ls = bc == WallBC::NavierSlip ? c_.slip_length : 0.0;
-#pragma omp parallel for schedule(static) if (na > kParallelMin)
-  for (size_t a = 0; a < na; ++a) {
-    const int w = active_walls_[a];
-    double sw = 0, su = 0, sv = 0, sn = 0;
-    const double nxw = normals ? w_.nx[w] : 0.0, nyw = normals ? w_.ny[w] : 0.0;
-    for (int k = 0; k < nwf_[a]; ++k) {
-      const PairF& q = wf_[a * cap_wf_ + k];
-      const double W = wf_W_[a * cap_wf_ + k];
-      sw += W; su += W * u[q.j]; sv += W * v[q.j];
-      sn -= W * (q.dx * nxw + q.dy * nyw);  // distance of the fluid neighbour in front of w
-    }
-    double ue = sw > 0 ? su / sw : 0.0, ve = sw > 0 ? sv / sw : 0.0;
-    double ug, vg;
-    if (!normals) {
-      if (bc == WallBC::FreeSlip) { ug = ue; vg = ve; } else { ug = -ue; vg = -ve; }
-    } else {
-      // tangential ghost velocity alpha * u_t: alpha = -1 no-slip (Adami 2012), +1 free slip,
-      // (l_s - d) / (l_s + d) for a Navier slip length l_s (linear profile through the wall
-      // particle at distance d behind the wall surface). Normal component mirrored.
-      const double un = ue * nxw + ve * nyw;
-      const double utx = ue - un * nxw, uty = ve - un * nyw;
-      double alpha = 1.0;                       // free slip
-      if (bc == WallBC::NoSlip) alpha = -1.0;   // Adami et al. (2012)
-      if (bc == WallBC::NavierSlip) {
-        // linear tangential profile u(n) = G (l_s + n) from the wall surface (n = 0), through
-        // the Shepard mean u_e at the weighted mean fluid distance d_f, to the wall particle
-        // at n = -d (Navier condition u_s = l_s du/dn). Clamped as in Morris et al. (1997).
-        const double d = w_.dist[w];
-        const double df = std::max(sn / std::max(sw, 1e-300) - d, 0.25 * dx_);
-        alpha = std::max((ls - d) / (ls + df), -1.5);
+  pool_->run(na, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t a = b_; a < e_; ++a) {
+      const int w = active_walls_[a];
+      double sw = 0, su = 0, sv = 0, sn = 0;
+      const double nxw = normals ? w_.nx[w] : 0.0, nyw = normals ? w_.ny[w] : 0.0;
+      for (int k = 0; k < nwf_[a]; ++k) {
+        const PairF& q = wf_[a * stride_wf_ + k];
+        const double W = wf_W_[a * stride_wf_ + k];
+        sw += W; su += W * u[q.j]; sv += W * v[q.j];
+        sn -= W * (q.dx * nxw + q.dy * nyw);  // distance of the fluid neighbour in front of w
       }
-      ug = alpha * utx - un * nxw;
-      vg = alpha * uty - un * nyw;
+      double ue = sw > 0 ? su / sw : 0.0, ve = sw > 0 ? sv / sw : 0.0;
+      double ug, vg;
+      if (!normals) {
+        if (bc == WallBC::FreeSlip) { ug = ue; vg = ve; } else { ug = -ue; vg = -ve; }
+      } else {
+        // tangential ghost velocity alpha * u_t: alpha = -1 no-slip (Adami 2012), +1 free slip,
+        // (l_s - d) / (l_s + d) for a Navier slip length l_s (linear profile through the wall
+        // particle at distance d behind the wall surface). Normal component mirrored.
+        const double un = ue * nxw + ve * nyw;
+        const double utx = ue - un * nxw, uty = ve - un * nyw;
+        double alpha = 1.0;                       // free slip
+        if (bc == WallBC::NoSlip) alpha = -1.0;   // Adami et al. (2012)
+        if (bc == WallBC::NavierSlip) {
+          // linear tangential profile u(n) = G (l_s + n) from the wall surface (n = 0), through
+          // the Shepard mean u_e at the weighted mean fluid distance d_f, to the wall particle
+          // at n = -d (Navier condition u_s = l_s du/dn). Clamped as in Morris et al. (1997).
+          const double d = w_.dist[w];
+          const double df = std::max(sn / std::max(sw, 1e-300) - d, 0.25 * dx_);
+          alpha = std::max((ls - d) / (ls + df), -1.5);
+        }
+        ug = alpha * utx - un * nxw;
+        vg = alpha * uty - un * nyw;
+      }
+      w_.ug[w] = ug;
+      w_.vg[w] = vg;
     }
-    w_.ug[w] = ug;
-    w_.vg[w] = vg;
-  }
+  });
 }
 
 void Solver::continuity_and_shear() {
@@ -351,129 +406,175 @@ void Solver::continuity_and_shear() {
   const double Vw = dx_ * dx_;
   const double diff = 2.0 * c_.delta * kernel_.h * c0_;
   const double gx = c_.gx, gy = c_.gy, ic2 = 1.0 / (c0_ * c0_);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    const double ui = f_.u[i], vi = f_.v[i], rhoi = f_.rho[i], r0i = f_.rho0[i], ri = rhoi / r0i;
-    double div = 0, dif = 0, L00 = 0, L01 = 0, L10 = 0, L11 = 0;
-    const PairF* pf = &ff_[i * cap_ff_];
-    for (int k = 0, e = nff_[i]; k < e; ++k) {
-      const PairF& q = pf[k];
-      const int j = q.j;
-      const double Vj = f_.V[j];
-      const double gxw = q.F * q.dx, gyw = q.F * q.dy;
-      const double du = f_.u[j] - ui, dv = f_.v[j] - vi;
-      div -= Vj * (du * gxw + dv * gyw);
-      const double psi = r0i * (f_.rho[j] / f_.rho0[j] - ri) + r0i * (gx * q.dx + gy * q.dy) * ic2;
-      dif -= psi * q.F * Vj;
-      L00 += Vj * du * gxw; L01 += Vj * du * gyw;
-      L10 += Vj * dv * gxw; L11 += Vj * dv * gyw;
+  const double *u = f_.u.data(), *v = f_.v.data(), *V = f_.V.data(), *rr = f_.rr.data();
+  const double *ug = w_.ug.data(), *vg = w_.vg.data();
+  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t i = b_; i < e_; ++i) {
+      const double ui = u[i], vi = v[i], rhoi = f_.rho[i], r0i = f_.rho0[i], ri = rr[i];
+      const double hx = gx * ic2, hy = gy * ic2;
+      double div = 0, dif = 0, L00 = 0, L01 = 0, L10 = 0, L11 = 0;
+      const PairF* pf = &ff_[i * stride_ff_];
+      for (int k = 0, e = nff_[i]; k < e; ++k) {
+        const PairF& q = pf[k];
+        const int j = q.j;
+        const double Vj = V[j];
+        const double F = q.F, qdx = q.dx, qdy = q.dy;
+        const double VF = Vj * F;
+        const double du = u[j] - ui, dv = v[j] - vi;
+        const double dux = du * qdx, duy = du * qdy, dvx = dv * qdx, dvy = dv * qdy;
+        // delta-SPH term with the hydrostatic part removed; r0i factored out of the sum
+        dif -= (rr[j] - ri + (hx * qdx + hy * qdy)) * VF;
+        L00 += VF * dux; L01 += VF * duy;
+        L10 += VF * dvx; L11 += VF * dvy;
+      }
+      // fluid part of -sum_j V_j (v_j - v_i) . grad W_ij: minus the trace of the gradient sum
+    div = -(L00 + L11);
+    double W00 = 0, W01 = 0, W10 = 0, W11 = 0, wdiv = 0;
+      const PairF* pw = &fw_[i * stride_fw_];
+      for (int k = 0, e = nfw_[i]; k < e; ++k) {
+        const PairF& q = pw[k];
+        const double F = q.F, qdx = q.dx, qdy = q.dy;
+        wdiv += F * (ui * qdx + vi * qdy);  // static walls
+        const double du = ug[q.j] - ui, dv = vg[q.j] - vi;
+        W00 += F * du * qdx; W01 += F * du * qdy;
+        W10 += F * dv * qdx; W11 += F * dv * qdy;
+      }
+      div += Vw * wdiv;
+      L00 += Vw * W00; L01 += Vw * W01; L10 += Vw * W10; L11 += Vw * W11;
+      f_.drho[i] = rhoi * div + diff * r0i * dif;
+      const double Dxy = 0.5 * (L01 + L10);
+      f_.gd[i] = std::sqrt(2.0 * (L00 * L00 + L11 * L11 + 2.0 * Dxy * Dxy));
     }
-    const PairF* pw = &fw_[i * cap_fw_];
-    for (int k = 0, e = nfw_[i]; k < e; ++k) {
-      const PairF& q = pw[k];
-      const double gxw = q.F * q.dx, gyw = q.F * q.dy;
-      div += Vw * (ui * gxw + vi * gyw);  // static walls
-      const double du = w_.ug[q.j] - ui, dv = w_.vg[q.j] - vi;
-      L00 += Vw * du * gxw; L01 += Vw * du * gyw;
-      L10 += Vw * dv * gxw; L11 += Vw * dv * gyw;
-    }
-    f_.drho[i] = rhoi * div + diff * dif;
-    const double Dxy = 0.5 * (L01 + L10);
-    f_.gd[i] = std::sqrt(2.0 * (L00 * L00 + L11 * L11 + 2.0 * Dxy * Dxy));
-  }
+  });
 }
 
 void Solver::update_state(double dt) {
   const size_t n = f_.size();
   const double gam = c_.eos_gamma, c02 = c0_ * c0_;
   const RheologyParams& rp = c_.rheology;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    if (dt > 0) f_.rho[i] += dt * f_.drho[i];
-    const double B = c02 * f_.rho0[i] / gam;
-    const double ratio = f_.rho[i] / f_.rho0[i];
-    f_.p[i] = gam == 7.0 ? B * (std::pow(ratio * ratio * ratio, 2) * ratio - 1.0) : B * (std::pow(ratio, gam) - 1.0);
-    f_.mu[i] = apparent_viscosity(rp, f_.gd[i], f_.p[i], f_.S[i]);
-    f_.V[i] = f_.m[i] / f_.rho[i];
-    f_.P[i] = f_.p[i] / (f_.rho[i] * f_.rho[i]);
-  }
+  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t i = b_; i < e_; ++i) {
+      if (dt > 0) f_.rho[i] += dt * f_.drho[i];
+      const double B = c02 * f_.rho0[i] / gam;
+      const double ratio = f_.rho[i] / f_.rho0[i];
+      f_.p[i] = gam == 7.0 ? B * (std::pow(ratio * ratio * ratio, 2) * ratio - 1.0) : B * (std::pow(ratio, gam) - 1.0);
+      f_.mu[i] = apparent_viscosity(rp, f_.gd[i], f_.p[i], f_.S[i]);
+      const double irho = 1.0 / f_.rho[i];
+      f_.V[i] = f_.m[i] * irho;
+      f_.P[i] = f_.p[i] * irho * irho;
+      f_.rr[i] = f_.rho[i] / f_.rho0[i];
+    }
+  });
 }
 
 void Solver::wall_pressure() {
   const size_t na = active_walls_.size();
   const double gx = c_.gx, gy = c_.gy, gam = c_.eos_gamma, c02 = c0_ * c0_;
-#pragma omp parallel for schedule(static) if (na > kParallelMin)
-  for (size_t a = 0; a < na; ++a) {
-    const int w = active_walls_[a];
-    double sw = 0, sp = 0, sr = 0, sr0 = 0;
-    for (int k = 0; k < nwf_[a]; ++k) {
-      const PairF& q = wf_[a * cap_wf_ + k];
-      const double W = wf_W_[a * cap_wf_ + k];
-      sw += W;
-      sp += W * f_.p[q.j];
-      sr += W * f_.rho[q.j] * (gx * q.dx + gy * q.dy);  // (g - a_w) . r_wf with static walls
-      sr0 += W * f_.rho0[q.j];
+  pool_->run(na, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t a = b_; a < e_; ++a) {
+      const int w = active_walls_[a];
+      double sw = 0, sp = 0, sr = 0, sr0 = 0;
+      for (int k = 0; k < nwf_[a]; ++k) {
+        const PairF& q = wf_[a * stride_wf_ + k];
+        const double W = wf_W_[a * stride_wf_ + k];
+        sw += W;
+        sp += W * f_.p[q.j];
+        sr += W * f_.rho[q.j] * (gx * q.dx + gy * q.dy);  // (g - a_w) . r_wf with static walls
+        sr0 += W * f_.rho0[q.j];
+      }
+      if (sw > 0) {
+        const double pw = (sp + sr) / sw, r0 = sr0 / sw, B = c02 * r0 / gam;
+        w_.p[w] = pw;
+        w_.rho[w] = r0 * std::pow(std::max(1.0 + pw / B, 1e-3), 1.0 / gam);
+        w_.pr[w] = pw / w_.rho[w];
+      } else {
+        w_.p[w] = 0;
+        w_.rho[w] = c_.rho0;
+        w_.pr[w] = 0;
+      }
     }
-    if (sw > 0) {
-      const double pw = (sp + sr) / sw, r0 = sr0 / sw, B = c02 * r0 / gam;
-      w_.p[w] = pw;
-      w_.rho[w] = r0 * std::pow(std::max(1.0 + pw / B, 1e-3), 1.0 / gam);
-    } else {
-      w_.p[w] = 0;
-      w_.rho[w] = c_.rho0;
-    }
-  }
+  });
 }
 
 void Solver::momentum(bool with_viscous) {
+  if (with_viscous) momentum_impl<true>();
+  else momentum_impl<false>();
+}
+
+template <bool Viscous>
+void Solver::momentum_impl() {
   const size_t n = f_.size();
   const double Vw = dx_ * dx_, e2 = eta2_;
   const double av = c_.artificial_viscosity, avc = av * kernel_.h * c0_;
   const double gx = c_.gx, gy = c_.gy;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    const double rhoi = f_.rho[i], pi = f_.P[i], mui = f_.mu[i], ui = f_.u[i], vi = f_.v[i];
-    double ax = gx, ay = gy;
-    const PairF* pf = &ff_[i * cap_ff_];
-    for (int k = 0, e = nff_[i]; k < e; ++k) {
-      const PairF& q = pf[k];
-      const int j = q.j;
-      const double mj = f_.m[j];
-      double pij = mj * (pi + f_.P[j]) * q.F;
-      if (av > 0) {  // Monaghan (1992) artificial viscosity, approaching pairs only
-        const double vr = (ui - f_.u[j]) * q.dx + (vi - f_.v[j]) * q.dy;
-        if (vr < 0) {
-          const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
-          pij -= mj * avc * vr / ((r2 + e2) * 0.5 * (rhoi + f_.rho[j])) * q.F;
+  const double *u = f_.u.data(), *v = f_.v.data(), *rho = f_.rho.data(), *P = f_.P.data(), *m = f_.m.data(),
+               *mu = f_.mu.data(), *V = f_.V.data();
+  const double *wpr = w_.pr.data(), *wrho = w_.rho.data(), *ug = w_.ug.data(), *vg = w_.vg.data();
+  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t i = b_; i < e_; ++i) {
+      const double rhoi = rho[i], pi = P[i], mui = mu[i], ui = u[i], vi = v[i];
+      const double iri = 1.0 / rhoi;
+      double ax = 0, ay = 0, vx = 0, vy = 0;
+      const PairF* pf = &ff_[i * stride_ff_];
+      for (int k = 0, e = nff_[i]; k < e; ++k) {
+        const PairF& q = pf[k];
+        const int j = q.j;
+        const double mj = m[j], F = q.F, qdx = q.dx, qdy = q.dy;
+        const double mF = mj * F;
+        double pij = (pi + P[j]) * mF;
+        const double du = ui - u[j], dv = vi - v[j];
+        if (Viscous || av > 0) {
+          const double r2 = qdx * qdx + qdy * qdy, rs = rhoi + rho[j];
+          const double inv = 1.0 / ((r2 + e2) * rs);  // the one division of the pair
+          if (av > 0) {
+            // Monaghan (1992) artificial viscosity, approaching pairs only (vr < 0):
+            // -alpha h c0 vr / (rho_mean (r^2 + eta^2)), rho_mean = rs / 2
+            // min(vr, 0) without a branch (the sign of vr is unpredictable): exact in binary
+            const double vr = du * qdx + dv * qdy, vrn = vr - std::fabs(vr);  // 2 min(vr, 0)
+            pij -= avc * vrn * inv * mF;
+          }
+          if (Viscous) {
+            // m_j (mu_i + mu_j) / (rho_i rho_j) F r^2 / (r^2 + eta^2), applied to (v_i - v_j)
+            const double kv = (mui + mu[j]) * V[j] * F * r2 * rs * inv;
+            vx += kv * du;
+            vy += kv * dv;
+          }
+        }
+        ax -= pij * qdx;
+        ay -= pij * qdy;
+      }
+      if (Viscous) {
+        ax += iri * vx;
+        ay += iri * vy;
+      }
+      double wx = 0, wy = 0, wvx = 0, wvy = 0;
+      const PairF* pw = &fw_[i * stride_fw_];
+      for (int k = 0, e = nfw_[i]; k < e; ++k) {
+        const PairF& q = pw[k];
+        const int j = q.j;
+        const double F = q.F, qdx = q.dx, qdy = q.dy;
+        const double rhow = wrho[j];
+        const double pij = (rhow * pi + wpr[j]) * F;
+        wx -= pij * qdx;
+        wy -= pij * qdy;
+        if (Viscous) {
+          const double r2 = qdx * qdx + qdy * qdy;
+          const double kv = F * r2 / (r2 + e2);
+          wvx += kv * (ug[j] - ui);
+          wvy += kv * (vg[j] - vi);
         }
       }
-      ax -= pij * q.dx;
-      ay -= pij * q.dy;
-      if (with_viscous) {
-        const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
-        const double kv = -mj * (mui + f_.mu[j]) / (rhoi * f_.rho[j]) * q.F * r2 / (r2 + e2);
-        ax += kv * (f_.u[j] - ui);
-        ay += kv * (f_.v[j] - vi);
+      ax += Vw * wx;
+      ay += Vw * wy;
+      if (Viscous) {
+        const double c = -Vw * 2.0 * mui / rhoi;
+        ax += c * wvx;
+        ay += c * wvy;
       }
+      f_.ax[i] = ax + gx;
+      f_.ay[i] = ay + gy;
     }
-    const PairF* pw = &fw_[i * cap_fw_];
-    for (int k = 0, e = nfw_[i]; k < e; ++k) {
-      const PairF& q = pw[k];
-      const int j = q.j;
-      const double rhow = w_.rho[j];
-      const double pij = Vw * rhow * (pi + w_.p[j] / (rhow * rhow)) * q.F;
-      ax -= pij * q.dx;
-      ay -= pij * q.dy;
-      if (with_viscous) {
-        const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
-        const double kv = -Vw * 2.0 * mui / rhoi * q.F * r2 / (r2 + e2);
-        ax += kv * (w_.ug[j] - ui);
-        ay += kv * (w_.vg[j] - vi);
-      }
-    }
-    f_.ax[i] = ax;
-    f_.ay[i] = ay;
-  }
+  });
 }
 
 // Backward-Euler viscous step: m_i (v_i - v*_i) = dt m_i sum_j k_ij (v_j - v_i), with lagged
@@ -482,67 +583,71 @@ void Solver::implicit_viscous(double dt) {
   const size_t n = f_.size();
   const double Vw = dx_ * dx_, e2 = eta2_;
   wall_velocity(f_.u, f_.v);
-  kff_.resize(n * cap_ff_);
+  kff_.resize(n * stride_ff_);
   kfw_.resize(n);  // sum_w k_iw
   std::vector<double> diag(n), bx(n), by(n);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    const double rhoi = f_.rho[i], mui = f_.mu[i];
-    double S = 0;
-    const PairF* pf = &ff_[i * cap_ff_];
-    for (int k = 0, e = nff_[i]; k < e; ++k) {
-      const PairF& q = pf[k];
-      const int j = q.j;
-      const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
-      const double kv = -f_.m[j] * (mui + f_.mu[j]) / (rhoi * f_.rho[j]) * q.F * r2 / (r2 + e2);
-      kff_[i * cap_ff_ + k] = kv;
-      S += kv;
-    }
-    double Sw = 0, wu = 0, wv = 0;
-    const PairF* pw = &fw_[i * cap_fw_];
-    for (int k = 0, e = nfw_[i]; k < e; ++k) {
-      const PairF& q = pw[k];
-      const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
-      const double kv = -Vw * 2.0 * mui / rhoi * q.F * r2 / (r2 + e2);
-      Sw += kv;
-      wu += kv * w_.ug[q.j];
-      wv += kv * w_.vg[q.j];
-    }
-    const double mi = f_.m[i];
-    diag[i] = mi * (1.0 + dt * (S + Sw));
-    bx[i] = mi * (f_.u[i] + dt * wu);
-    by[i] = mi * (f_.v[i] + dt * wv);
-  }
-  auto apply = [&](const std::vector<double>& px, const std::vector<double>& py, std::vector<double>& qx,
-                   std::vector<double>& qy) {
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (size_t i = 0; i < n; ++i) {
-      double sx = 0, sy = 0;
-      const PairF* pf = &ff_[i * cap_ff_];
-      const double* kk = &kff_[i * cap_ff_];
+  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t i = b_; i < e_; ++i) {
+      const double rhoi = f_.rho[i], mui = f_.mu[i];
+      double S = 0;
+      const PairF* pf = &ff_[i * stride_ff_];
       for (int k = 0, e = nff_[i]; k < e; ++k) {
-        sx += kk[k] * px[pf[k].j];
-        sy += kk[k] * py[pf[k].j];
+        const PairF& q = pf[k];
+        const int j = q.j;
+        const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
+        const double kv = -f_.m[j] * (mui + f_.mu[j]) / (rhoi * f_.rho[j]) * q.F * r2 / (r2 + e2);
+        kff_[i * stride_ff_ + k] = kv;
+        S += kv;
+      }
+      double Sw = 0, wu = 0, wv = 0;
+      const PairF* pw = &fw_[i * stride_fw_];
+      for (int k = 0, e = nfw_[i]; k < e; ++k) {
+        const PairF& q = pw[k];
+        const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
+        const double kv = -Vw * 2.0 * mui / rhoi * q.F * r2 / (r2 + e2);
+        Sw += kv;
+        wu += kv * w_.ug[q.j];
+        wv += kv * w_.vg[q.j];
       }
       const double mi = f_.m[i];
-      qx[i] = diag[i] * px[i] - dt * mi * sx;
-      qy[i] = diag[i] * py[i] - dt * mi * sy;
+      diag[i] = mi * (1.0 + dt * (S + Sw));
+      bx[i] = mi * (f_.u[i] + dt * wu);
+      by[i] = mi * (f_.v[i] + dt * wv);
     }
+  });
+  auto apply = [&](const std::vector<double>& px, const std::vector<double>& py, std::vector<double>& qx,
+                   std::vector<double>& qy) {
+    pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+      for (size_t i = b_; i < e_; ++i) {
+        double sx = 0, sy = 0;
+        const PairF* pf = &ff_[i * stride_ff_];
+        const double* kk = &kff_[i * stride_ff_];
+        for (int k = 0, e = nff_[i]; k < e; ++k) {
+          sx += kk[k] * px[pf[k].j];
+          sy += kk[k] * py[pf[k].j];
+        }
+        const double mi = f_.m[i];
+        qx[i] = diag[i] * px[i] - dt * mi * sx;
+        qy[i] = diag[i] * py[i] - dt * mi * sy;
+      }
+    });
   };
   std::vector<double> xx = f_.u, xy = f_.v, rx(n), ry(n), zx(n), zy(n), px(n), py(n), qx(n), qy(n), tmp(n);
   auto dot2 = [&](const std::vector<double>& a1, const std::vector<double>& b1, const std::vector<double>& a2,
                   const std::vector<double>& b2) {
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (size_t i = 0; i < n; ++i) tmp[i] = a1[i] * b1[i] + a2[i] * b2[i];
+    pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t, int) {
+      for (size_t i = b_; i < e_; ++i) tmp[i] = a1[i] * b1[i] + a2[i] * b2[i];
+    });
     return block_sum(n, tmp.data());
   };
   apply(xx, xy, qx, qy);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    rx[i] = bx[i] - qx[i]; ry[i] = by[i] - qy[i];
-    zx[i] = rx[i] / diag[i]; zy[i] = ry[i] / diag[i];
-    px[i] = zx[i]; py[i] = zy[i];
-  }
+  pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t i = b_; i < e_; ++i) {
+      rx[i] = bx[i] - qx[i]; ry[i] = by[i] - qy[i];
+      zx[i] = rx[i] / diag[i]; zy[i] = ry[i] / diag[i];
+      px[i] = zx[i]; py[i] = zy[i];
+    }
+  });
   const double bnorm = std::sqrt(dot2(bx, bx, by, by));
   double rz = dot2(rx, zx, ry, zy);
   int it = 0;
@@ -551,20 +656,22 @@ void Solver::implicit_viscous(double dt) {
     if (rn <= c_.cg_tolerance * bnorm || rn == 0.0) break;
     apply(px, py, qx, qy);
     const double alpha = rz / dot2(px, qx, py, qy);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (size_t i = 0; i < n; ++i) {
-      xx[i] += alpha * px[i]; xy[i] += alpha * py[i];
-      rx[i] -= alpha * qx[i]; ry[i] -= alpha * qy[i];
-      zx[i] = rx[i] / diag[i]; zy[i] = ry[i] / diag[i];
-    }
+    pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t, int) {
+      for (size_t i = b_; i < e_; ++i) {
+        xx[i] += alpha * px[i]; xy[i] += alpha * py[i];
+        rx[i] -= alpha * qx[i]; ry[i] -= alpha * qy[i];
+        zx[i] = rx[i] / diag[i]; zy[i] = ry[i] / diag[i];
+      }
+    });
     const double rz_new = dot2(rx, zx, ry, zy);
     const double beta = rz_new / rz;
     rz = rz_new;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-    for (size_t i = 0; i < n; ++i) {
-      px[i] = zx[i] + beta * px[i];
-      py[i] = zy[i] + beta * py[i];
-    }
+    pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t, int) {
+      for (size_t i = b_; i < e_; ++i) {
+        px[i] = zx[i] + beta * px[i];
+        py[i] = zy[i] + beta * py[i];
+      }
+    });
   }
   cg_iters_total_ += it;
   f_.u.swap(xx);
@@ -573,12 +680,20 @@ void Solver::implicit_viscous(double dt) {
 
 double Solver::choose_dt() const {
   const size_t n = f_.size();
+  const size_t nch = WorkPool::chunks(n, kStream);
+  std::vector<double> part(3 * nch, 0.0);
+  pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t ch, int) {
+    double v2 = 0, a2 = 0, nu = 0;
+    for (size_t i = b_; i < e_; ++i) {
+      v2 = std::max(v2, f_.u[i] * f_.u[i] + f_.v[i] * f_.v[i]);
+      a2 = std::max(a2, f_.ax[i] * f_.ax[i] + f_.ay[i] * f_.ay[i]);
+      nu = std::max(nu, f_.mu[i] / f_.rho[i]);
+    }
+    part[3 * ch] = v2; part[3 * ch + 1] = a2; part[3 * ch + 2] = nu;
+  });
   double v2 = 0, a2 = 0, nu = 0;
-#pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(max : v2, a2, nu)
-  for (size_t i = 0; i < n; ++i) {
-    v2 = std::max(v2, f_.u[i] * f_.u[i] + f_.v[i] * f_.v[i]);
-    a2 = std::max(a2, f_.ax[i] * f_.ax[i] + f_.ay[i] * f_.ay[i]);
-    nu = std::max(nu, f_.mu[i] / f_.rho[i]);
+  for (size_t ch = 0; ch < nch; ++ch) {
+    v2 = std::max(v2, part[3 * ch]); a2 = std::max(a2, part[3 * ch + 1]); nu = std::max(nu, part[3 * ch + 2]);
   }
   const double h = kernel_.h;
   double dt = c_.cfl * h / (c0_ + std::sqrt(v2));
@@ -589,12 +704,18 @@ double Solver::choose_dt() const {
 
 void Solver::check_finite() const {
   const size_t n = f_.size();
+  const size_t nch = WorkPool::chunks(n, kStream);
+  std::vector<char> badc(nch, 0);
+  pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t ch, int) {
+    char b = 0;
+    for (size_t i = b_; i < e_; ++i)
+      if (!std::isfinite(f_.u[i]) || !std::isfinite(f_.v[i]) || !std::isfinite(f_.rho[i]) ||
+          !std::isfinite(f_.x[i]) || !std::isfinite(f_.y[i]))
+        b = 1;
+    badc[ch] = b;
+  });
   int bad = 0;
-#pragma omp parallel for schedule(static) if (n > kParallelMin) reduction(max : bad)
-  for (size_t i = 0; i < n; ++i)
-    if (!std::isfinite(f_.u[i]) || !std::isfinite(f_.v[i]) || !std::isfinite(f_.rho[i]) || !std::isfinite(f_.x[i]) ||
-        !std::isfinite(f_.y[i]))
-      bad = 1;
+  for (char b : badc) bad |= b;
   if (bad) {
     std::ostringstream os;
     os << "non-finite particle state at step " << steps_ << ", t = " << t_ << " s";
@@ -621,17 +742,18 @@ void Solver::step() {
   const size_t n0 = f_.size();
   const double x0 = c_.periodic_x0, L = c_.periodic_x1 - c_.periodic_x0;
   const bool per = c_.periodic_x;
-#pragma omp parallel for schedule(static) if (n0 > kParallelMin)
-  for (size_t i = 0; i < n0; ++i) {
-    f_.u[i] += 0.5 * dt * f_.ax[i];
-    f_.v[i] += 0.5 * dt * f_.ay[i];
-    f_.x[i] += dt * f_.u[i];
-    f_.y[i] += dt * f_.v[i];
-    if (per) {
-      if (f_.x[i] >= x0 + L) f_.x[i] -= L;
-      else if (f_.x[i] < x0) f_.x[i] += L;
+  pool_->run(n0, kStream, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t i = b_; i < e_; ++i) {
+      f_.u[i] += 0.5 * dt * f_.ax[i];
+      f_.v[i] += 0.5 * dt * f_.ay[i];
+      f_.x[i] += dt * f_.u[i];
+      f_.y[i] += dt * f_.v[i];
+      if (per) {
+        if (f_.x[i] >= x0 + L) f_.x[i] -= L;
+        else if (f_.x[i] < x0) f_.x[i] += L;
+      }
     }
-  }
+  });
   check_finite();
   remove_escaped();
   build_neighbours();
@@ -641,11 +763,12 @@ void Solver::step() {
   wall_pressure();
   momentum(!implicit);
   const size_t n = f_.size();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (size_t i = 0; i < n; ++i) {
-    f_.u[i] += 0.5 * dt * f_.ax[i];
-    f_.v[i] += 0.5 * dt * f_.ay[i];
-  }
+  pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t, int) {
+    for (size_t i = b_; i < e_; ++i) {
+      f_.u[i] += 0.5 * dt * f_.ax[i];
+      f_.v[i] += 0.5 * dt * f_.ay[i];
+    }
+  });
   if (implicit) implicit_viscous(dt);
   t_ += dt;
   ++steps_;

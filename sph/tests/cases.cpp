@@ -72,7 +72,7 @@ Built poiseuille(double dx, double width, double length, double gx, double c0, d
   return b;
 }
 
-static double interp(const std::vector<double>& t, const std::vector<double>& f, double tq) {
+double interp(const std::vector<double>& t, const std::vector<double>& f, double tq) {
   if (tq <= t.front()) return f.front();
   for (size_t k = 1; k < t.size(); ++k)
     if (t[k] >= tq) {

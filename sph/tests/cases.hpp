@@ -31,6 +31,9 @@ struct MartinMoyceError {
   double height_rms = 0;    // relative RMS of H / (2 a) for the tau points reached
   int front_points = 0, height_points = 0;
 };
+// Linear interpolation of f(t) at tq (t increasing; clamped to the ends).
+double interp(const std::vector<double>& t, const std::vector<double>& f, double tq);
+
 MartinMoyceError martin_moyce_error(const std::vector<double>& t, const std::vector<double>& front,
                                     const std::vector<double>& height, double a, double g, double T_max);
 

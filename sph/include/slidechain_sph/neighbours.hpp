@@ -37,6 +37,9 @@ class CellList {
   // Buckets n points. order() gives the point indices sorted by cell (stable), cell_start()
   // the offsets (size ncells + 1).
   void build(const Grid& g, const double* x, const double* y, size_t n);
+  // After the caller has permuted its points into order(): the points are now bucketed in
+  // place (order() becomes the identity, cell_of() follows the points); no re-bucketing.
+  void points_sorted();
   const std::vector<int32_t>& order() const { return order_; }
   const std::vector<int32_t>& cell_start() const { return start_; }
   const std::vector<int32_t>& cell_of() const { return cell_of_; }
@@ -64,7 +67,7 @@ class CellList {
 
  private:
   Grid g_;
-  std::vector<int32_t> order_, start_, cell_of_;
+  std::vector<int32_t> order_, start_, cell_of_, fill_;
 };
 
 // All pairs (i, j), i != j, with |r_i - r_j| < radius, using the cell list; sorted.

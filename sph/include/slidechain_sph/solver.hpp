@@ -13,12 +13,14 @@
 //    Jacobi-preconditioned conjugate gradients), which removes the viscous time-step limit.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "slidechain_sph/case.hpp"
 #include "slidechain_sph/kernel.hpp"
 #include "slidechain_sph/neighbours.hpp"
+#include "slidechain_sph/pool.hpp"
 
 namespace slidechain::sph {
 
@@ -28,13 +30,14 @@ struct NumericalError : std::runtime_error {
 
 struct FluidArrays {
   std::vector<double> x, y, u, v, rho, p, mu, gd, S, rho0, m, ax, ay, drho;
-  std::vector<double> V, P;  // derived: volume m / rho and p / rho^2 (kept in step with rho)
+  std::vector<double> V, P, rr;  // derived: volume m / rho, p / rho^2, rho / rho0 (kept in step with rho)
   std::vector<int32_t> id;
   size_t size() const { return x.size(); }
 };
 
 struct WallArrays {
   std::vector<double> x, y, nx, ny, dist, p, rho, ug, vg;
+  std::vector<double> pr;  // derived: p / rho
   size_t size() const { return x.size(); }
 };
 
@@ -81,6 +84,8 @@ class Solver {
   void update_state(double dt);
   void wall_pressure();
   void momentum(bool with_viscous);
+  template <bool Viscous>
+  void momentum_impl();
   void implicit_viscous(double dt);
   double choose_dt() const;
   void remove_escaped();
@@ -96,11 +101,12 @@ class Solver {
   bool walls_have_normals_ = true;
   // neighbour lists (fixed capacity per particle)
   int cap_ff_ = 48, cap_fw_ = 32, cap_wf_ = 48;
+  int stride_ff_ = 49, stride_fw_ = 33, stride_wf_ = 49;  // cap + 1 (a spare slot per list)
   std::vector<PairF> ff_, fw_, wf_;
   std::vector<int32_t> nff_, nfw_, nwf_;
   std::vector<int32_t> active_walls_;
-  std::vector<float> wf_W_;
-  std::vector<char> wall_flag_;
+  std::vector<float> wf_W_, fw_W_;  // kernel values W of the wall pairs
+  std::vector<int32_t> wall_slot_;  // wall -> index in active_walls_ (-1: inactive)
   std::vector<double> kff_, kfw_;  // implicit viscous pair coefficients
   double t_ = 0, dt_ = 0;
   long steps_ = 0, removed_ = 0;
@@ -109,6 +115,9 @@ class Solver {
   std::vector<double> tmp_;
   std::vector<std::vector<double>> scratch_;
   std::vector<int32_t> perm_tmp_;
+  std::unique_ptr<WorkPool> pool_;           // threads: OMP_NUM_THREADS (omp_get_max_threads())
+  std::vector<std::vector<double>> r2buf_;   // per pool thread: r^2 of the candidates
+  std::vector<int> chunk_max_;               // per chunk: longest neighbour lists
 
  public:
   long removed() const { return removed_; }
