@@ -24,8 +24,10 @@ from __future__ import annotations
 
 import csv
 import json
+import shutil
 import sys
 import time
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +35,11 @@ import numpy as np
 from scripts import fs_schedule
 from scripts import stability as st
 from scripts import stability_input as si
+
+
+# SSR processes at a time (FreeFEM with sequential MUMPS is single-threaded): each scan time
+# runs beside the next one on the 2-core machines.
+WORKERS = 2
 
 
 class Snapshots:
@@ -104,40 +111,75 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         return np.concatenate([data[:, 2], data[:, 3]])
 
     def evaluate(t: float) -> float:
+        """F_S at t; a scan time is run together with the next scan time (two SSR processes on
+        the two cores). Each time's search depends on its own state only (Bishop start, cold
+        trials), so the results do not depend on the order or on which finishes first."""
+        if t in pending:
+            return finish(t, pending.pop(t).result())
+        nxt = next_scan(t)
+        if nxt is not None and WORKERS > 1:
+            pending[nxt] = pool.submit(solve, nxt)
+        return finish(t, solve(t))
+
+    def next_scan(t: float) -> float | None:
+        """The scan time after t when t is a scan time and the next one needs its own SSR."""
+        k = next((i for i, g in enumerate(grid) if abs(g - t) < 1e-9), None)
+        if k is None or k + 1 >= len(grid):
+            return None
+        g = grid[k + 1]
+        if g in rows or g in pending:
+            return None
+        s_next = state(g)
+        if any(fs_schedule.same_state(s_next, state(u), numerics["state_tolerance"]) for u in [t, *rows]):
+            return None
+        return g
+
+    def finish(t: float, res: tuple[float, dict]) -> float:
+        f, row = res
+        rows[t] = row
+        return f
+
+    def solve(t: float) -> tuple[float, dict]:
         d = outdir / f"ssr_{label(t)}"
-        # Each time runs its own search. With stability.srf_start = bishop (default) it starts at
-        # the SSR F_S of the nearest time already analysed (F_S changes little between
-        # neighbouring times: fewer bracketing trials), the first time at its Bishop F; with
-        # srf_initial, at stability.srf_initial. Every SSR trial starts from the unloaded state
-        # (cold start), so F_S(t) depends neither on the start nor on the order in which the
-        # times are analysed (the former warm start did: one Park value moved from 1.65 to 1.41).
-        done = [u for u in rows if rows[u]["status"] == "ok"]
-        hint = rows[min(done, key=lambda u: abs(u - t))]["fs"] if done else None
+        # Each time runs its own search, started at its Bishop F (stability.srf_start, default)
+        # or at stability.srf_initial. Every SSR trial starts from the unloaded state (cold
+        # start): no plastic history passes between trials or times (the former warm start moved
+        # one Park value from 1.65 to 1.41). Not from a neighbouring time's F_S: near the limit
+        # the trial outcome is not monotone in SRF on wet states (docs/stability.md, "Known
+        # limit"), so a start that depends on the analysis order would make F_S(t) depend on it.
         t0 = time.perf_counter()
-        summary = st.analyse(scene, mesh_dir, d, numerics, field_file(t), log=d / "ssr.log",
-                             start_hint=hint)
+        summary = st.analyse(scene, mesh_dir, d, numerics, field_file(t), log=d / "ssr.log")
         wall = time.perf_counter() - t0
         print(f"t = {t:.0f} s: {st.format_fs(summary)}", flush=True)
-        rows[t] = {"bishop": summary.get("bishop", {}).get("factor_of_safety", float("nan")),
-                   "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"],
-                   "fs": summary["factor_of_safety"]}
+        row = {"bishop": summary.get("bishop", {}).get("factor_of_safety", float("nan")),
+               "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"],
+               "fs": summary["factor_of_safety"]}
         # Searches that leave the SRF range report its bound: below srf_min (< 1, failed) or
         # above srf_max (> 1, stable); the status column says which.
         if summary["status"] == "unstable_below_srfmin":
-            return float(numerics["srf_min"])
+            return float(numerics["srf_min"]), row
         if summary["status"] == "no_failure_below_srfmax":
-            return float(numerics["srf_max"])
+            return float(numerics["srf_max"]), row
         if summary["status"] != "ok":
             raise RuntimeError(f"SSR at t = {t:.0f} s ended with status {summary['status']}; "
                                f"see {d / 'ssr.log'}")
-        return summary["factor_of_safety"]
+        return summary["factor_of_safety"], row
 
     rain = [r["start"] for r in scene["rainfall"] if r["intensity"] > 0]
     t_end = scene["time"]["end"]
     t_rain = min(rain) if rain else 0.0
-    sched = fs_schedule.schedule(evaluate, 0.0, min(t_rain, t_end), t_end,
-                                 numerics["scan_times"], numerics["time_tolerance"],
-                                 state=state, state_rtol=numerics["state_tolerance"])
+    grid = [float(g) for g in np.linspace(min(t_rain, t_end), t_end, numerics["scan_times"])]
+    pending: dict[float, Future] = {}
+    t_run = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        sched = fs_schedule.schedule(evaluate, 0.0, min(t_rain, t_end), t_end,
+                                     numerics["scan_times"], numerics["time_tolerance"],
+                                     state=state, state_rtol=numerics["state_tolerance"],
+                                     scan_times=grid)
+        for t_extra, fut in pending.items():   # a scan time after the failure: not reported
+            fut.result()
+            shutil.rmtree(outdir / f"ssr_{label(t_extra)}", ignore_errors=True)
+    elapsed = time.perf_counter() - t_run
     with open(outdir / "fs_vs_time.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["t_s", "t_min", "fs_ssr", "fs_bishop", "ssr_status", "computed", "source_t_s",
@@ -155,6 +197,8 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         "reused": int(len(sched.computed) - sum(sched.computed)),
         "criterion": next(iter(rows.values()))["criterion"] if rows else None,
         "wall_s": float(sum(r["wall_s"] for r in rows.values())),
+        "elapsed_s": elapsed,
+        "parallel_ssr": WORKERS,
         "failure_dir": None if sched.failure_time is None else f"ssr_{label(sched.failure_time)}",
     }
     if sched.status == "stable":
@@ -200,7 +244,8 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     print(f"stability: {res['status']}"
           + (f", failure at t = {res['failure_time_s']:.0f} s" if res["failure_time_s"] else "")
-          + f" ({res['ssr_runs']} SSR runs, {res['reused']} reused, {res['wall_s']:.0f} s)")
+          + f" ({res['ssr_runs']} SSR runs, {res['reused']} reused, {res['elapsed_s']:.0f} s elapsed,"
+             f" {res['wall_s']:.0f} s summed over {res['parallel_ssr']} parallel SSR processes)")
     if res["status"] == "unstable_initially":
         print(f"stability: {res['message']}", file=sys.stderr)
         return 1

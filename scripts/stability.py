@@ -128,11 +128,9 @@ def bishop_for_scene(scene: Mapping, field_xy: np.ndarray | None = None,
             "method": "Bishop simplified, circular search (scripts/bishop.py)"}
 
 
-def search_start(numerics: Mapping | None, bishop: Mapping | None,
-                 hint: float | None = None) -> tuple[dict, dict]:
-    """Numerics with the SRF search's start: when ``srf_start`` is ``bishop`` (the default), at
-    ``hint`` if given (in an F_S(t) run: the SSR F_S of the nearest time already analysed), else
-    at the Bishop F if given; otherwise at ``srf_initial``.
+def search_start(numerics: Mapping | None, bishop: Mapping | None) -> tuple[dict, dict]:
+    """Numerics with the SRF search's start: at the Bishop F when ``srf_start`` is ``bishop``
+    (the default) and a Bishop F is given, else at ``srf_initial``.
 
     From Bishop: first trial at F_Bishop (clamped to [srf_min, srf_max]), bracketing step
     8 srf_tolerance doubled after each bracketing trial, so the bracket is a power of two times
@@ -141,11 +139,6 @@ def search_start(numerics: Mapping | None, bishop: Mapping | None,
     """
     n = dict(numerics or {})
     tol = float(n.get("srf_tolerance", 0.005))
-    if n.get("srf_start", "bishop") == "bishop" and hint is not None and hint > 0:
-        f = min(max(float(hint), float(n.get("srf_min", 0.2))), float(n.get("srf_max", 10.0)))
-        n["srf_initial"], n["srf_step"] = round(f, 4), 8 * tol
-        return n, {"start": "nearest_time", "srf_first": n["srf_initial"], "step": 8 * tol,
-                   "step_growth": 2.0, "extra_flags": ["-ssr.grow", "2"]}
     if n.get("srf_start", "bishop") == "bishop" and bishop is not None and bishop.get("factor_of_safety", 0) > 0:
         f = float(bishop["factor_of_safety"])
         f = min(max(f, float(n.get("srf_min", 0.2))), float(n.get("srf_max", 10.0)))
@@ -157,11 +150,8 @@ def search_start(numerics: Mapping | None, bishop: Mapping | None,
 
 
 def analyse(scene: Mapping, mesh_dir: Path, outdir: Path, numerics: Mapping | None = None,
-            field: Path | None = None, bishop: bool = True, log: Path | None = None,
-            start_hint: float | None = None) -> dict:
+            field: Path | None = None, bishop: bool = True, log: Path | None = None) -> dict:
     """Dry (or wet, with ``field``) SSR F_S of a scene on the mesh stage's output + Bishop.
-
-    ``start_hint``: an SRF near the expected F_S (the search starts there; see search_start).
 
     Writes ``outdir/{ssr.in, curve.csv, summary.json, mechanism.vtu}``; returns the summary.
     """
@@ -176,7 +166,7 @@ def analyse(scene: Mapping, mesh_dir: Path, outdir: Path, numerics: Mapping | No
             data = np.loadtxt(field, skiprows=1)
             xy, gam, pst = data[:, :2], data[:, 2], data[:, 3]
         bish = bishop_for_scene(scene, xy, gam, pst)
-    numerics, search = search_start(numerics, bish, start_hint)
+    numerics, search = search_start(numerics, bish)
     summary = run_ssr(mesh_dir / "mesh.msh", inp, outdir, numerics, extra=search.pop("extra_flags"), log=log)
     summary["search"] = search
     summary["displacement_jump"] = displacement_jump(summary["curve"])
