@@ -21,6 +21,8 @@ constexpr size_t kParallelMin = 4096;
 // thread count or on which thread ran which chunk.
 constexpr size_t kChunk = 64;
 constexpr size_t kStream = 4096;
+// Verlet skin as a fraction of the support radius R (measured: see README)
+constexpr double kSkin = 0.2;
 
 template <class T>
 void permute(std::vector<T>& a, const std::vector<int32_t>& order, std::vector<T>& tmp) {
@@ -51,6 +53,7 @@ Solver::Solver(const Case& c, const InputParticles& in)
     : c_(c), kernel_(c.h_factor * c.dx), dx_(c.dx), pool_(std::make_unique<WorkPool>()) {
   r2buf_.resize(pool_->threads());
   R_ = kernel_.support();
+  skin_ = kSkin * R_;
   eta2_ = 0.01 * kernel_.h * kernel_.h;
   const double g = std::hypot(c_.gx, c_.gy);
   // fluid particles
@@ -131,10 +134,14 @@ Solver::Solver(const Case& c, const InputParticles& in)
     const double margin = 0.5 * std::max(b[1] - b[0], b[3] - b[2]) + 2 * R_;
     dom[0] = b[0] - margin; dom[1] = b[1] + margin; dom[2] = b[2] - margin; dom[3] = b[3] + margin;
   }
-  if (c_.periodic_x) { dom[0] = c_.periodic_x0; dom[1] = c_.periodic_x1; }
+  if (c_.periodic_x) {
+    dom[0] = c_.periodic_x0; dom[1] = c_.periodic_x1;
+    // a short period limits the skin: the 5 x 5 block needs at least 5 cells of (R + skin) / 2
+    skin_ = std::max(0.0, std::min(skin_, 0.999 * 0.4 * (dom[1] - dom[0]) - R_));
+  }
   c_.domain[0] = dom[0]; c_.domain[1] = dom[1]; c_.domain[2] = dom[2]; c_.domain[3] = dom[3];
-  // half-size cells (5 x 5 block): 30 % fewer candidate pairs than 3 x 3 cells of size 2h
-  grid_ = Grid::make(dom[0], dom[1], dom[2], dom[3], R_, c_.periodic_x, 2);
+  // half-size cells (5 x 5 block) of the Verlet radius R + skin
+  grid_ = Grid::make(dom[0], dom[1], dom[2], dom[3], R_ + skin_, c_.periodic_x, 2);
   wall_cells_.build(grid_, w_.x.data(), w_.y.data(), nw);
   // store walls in cell order for locality
   {
@@ -162,6 +169,7 @@ void Solver::remove_escaped() {
     ++k;
   }
   if (k != n) {
+    verlet_valid_ = false;  // indices changed
     removed_ += static_cast<long>(n - k);
     for (auto* a : {&f_.x, &f_.y, &f_.u, &f_.v, &f_.rho, &f_.p, &f_.mu, &f_.gd, &f_.S, &f_.rho0, &f_.m, &f_.ax,
                     &f_.ay, &f_.drho, &f_.V, &f_.P, &f_.rr})
@@ -170,7 +178,32 @@ void Solver::remove_escaped() {
   }
 }
 
-void Solver::build_neighbours() {
+// Verlet (neighbour) lists with a skin: every fluid particle keeps the fluid within R + skin and
+// the walls within R + skin/2 (walls do not move) of its position at the last build. Until some
+// fluid particle has moved more than skin/2 from there, every pair closer than R is in those
+// lists (|r_ij| grows by at most the two displacements), so each step only filters the stored
+// candidates; the cell-list search (and the re-sort of the fluid by cell) runs at rebuilds only.
+bool Solver::verlet_stale() const {
+  const size_t n = f_.size();
+  if (!verlet_valid_ || xb_.size() != n) return true;
+  if (skin_ <= 0) return true;
+  const double lim2 = 0.25 * skin_ * skin_;
+  const size_t nch = WorkPool::chunks(n, kStream);
+  std::vector<char> far(nch, 0);
+  pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t ch, int) {
+    double d2 = 0;
+    for (size_t i = b_; i < e_; ++i) {
+      const double ex = grid_.wrap_dx(f_.x[i] - xb_[i]), ey = f_.y[i] - yb_[i];
+      d2 = std::max(d2, ex * ex + ey * ey);
+    }
+    far[ch] = d2 > lim2;
+  });
+  for (char c : far)
+    if (c) return true;
+  return false;
+}
+
+void Solver::build_verlet() {
   const size_t n = f_.size();
   fluid_cells_.build(grid_, f_.x.data(), f_.y.data(), n);
   const std::vector<int32_t>& order = fluid_cells_.order();
@@ -196,25 +229,21 @@ void Solver::build_neighbours() {
     f_.id.swap(perm_tmp_);
     fluid_cells_.points_sorted();  // same buckets, now in place
   }
-  const double R2 = R_ * R_;
+  // a relative margin far above the rounding of r^2 keeps the "within R at every step" guarantee
+  const double Rf = R_ + skin_, Rw = R_ + 0.5 * skin_;
+  const double RF2 = Rf * Rf * (1.0 + 1e-9), RW2 = Rw * Rw * (1.0 + 1e-9);
   const int32_t* fstart = fluid_cells_.cell_start().data();
   const int32_t* wstart = wall_cells_.cell_start().data();
   const int32_t* fcell = fluid_cells_.cell_of().data();
   const int nx = grid_.nx, ny = grid_.ny;
   const bool per = grid_.periodic_x;
   const int reach = grid_.reach;
-  const bool normals = walls_have_normals_ && !w_.nx.empty();
-  const double cF = kernel_.cF, hinv2 = 0.5 * kernel_.inv_h;
-  const auto& K = kernel_;
   const double* fx = f_.x.data();
   const double* fy = f_.y.data();
   const double* wx = w_.x.data();
   const double* wy = w_.y.data();
-  const double* wnx = normals ? w_.nx.data() : nullptr;
-  const double* wny = normals ? w_.ny.data() : nullptr;
   // Candidate cell runs around cell (cx, cy): one contiguous run of cells per row (single cells
-  // when periodic); c0[r]..c1[r] are cell indices. (Dropping the end cells that lie out of
-  // reach saves 14 % of the candidates but costs more in mispredicted branches: measured.)
+  // when periodic); c0[r]..c1[r] are cell indices.
   auto ranges = [&](int cx, int cy, int* c0, int* c1) {
     int nr = 0;
     for (int jy = cy - reach; jy <= cy + reach; ++jy) {
@@ -233,29 +262,19 @@ void Solver::build_neighbours() {
     }
     return nr;
   };
-  // Candidates are compacted without branches (a kept one advances the write position; the
-  // spare slot at the end of each list absorbs writes beyond the capacity); r^2 is parked in a
-  // per-thread buffer and F = (dW/dr) / r = cF (1 - q/2)^3 computed for the kept ones only.
-  auto finish = [cF, hinv2](PairF* pp, const double* r2, int cnt) {
-    for (int k = 0; k < cnt; ++k) {
-      const double b = 1.0 - std::sqrt(r2[k]) * hinv2;
-      pp[k].F = static_cast<float>(cF * b * b * b);
-    }
-  };
+  // Branch-free compaction of the candidates (a kept one advances the write position; the spare
+  // slot at the end of each list absorbs writes beyond the capacity, which is then raised).
   for (;;) {
-    const int sff = cap_ff_ + 1, sfw = cap_fw_ + 1;
-    ff_.resize(n * sff);
-    fw_.resize(n * sfw);
-    fw_W_.resize(n * sfw);
-    nff_.resize(n);
-    nfw_.resize(n);
+    const int sf = cap_vff_ + 1, sw = cap_vfw_ + 1;
+    vff_.resize(n * sf);
+    vfw_.resize(n * sw);
+    nvff_.resize(n);
+    nvfw_.resize(n);
     const size_t nch = WorkPool::chunks(n, kChunk);
     chunk_max_.assign(2 * nch, 0);
-    const size_t r2need = std::max(cap_ff_, cap_fw_) + 1;
-    for (auto& b : r2buf_) if (b.size() < r2need) b.resize(r2need);
-    pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t ch, int tid) {
-      double* r2b = r2buf_[tid].data();
+    pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t ch, int) {
       int mff = 0, mfw = 0;
+      const int capf = cap_vff_, capw = cap_vfw_;
       for (size_t i = b_; i < e_; ++i) {
         const double xi = fx[i], yi = fy[i];
         const int c = fcell[i];
@@ -263,44 +282,26 @@ void Solver::build_neighbours() {
         int c0[25], c1[25];
         const int nr = ranges(cx, cy, c0, c1);
         const int ii = static_cast<int>(i);
-        const int capf = cap_ff_, capw = cap_fw_;
-        PairF* pf = &ff_[i * sff];
+        int32_t* lf = &vff_[i * sf];
         int cf = 0;
         for (int r = 0; r < nr; ++r) {
           for (int j = fstart[c0[r]], e = fstart[c1[r] + 1]; j < e; ++j) {
             const double ddx = per ? grid_.wrap_dx(xi - fx[j]) : xi - fx[j], ddy = yi - fy[j];
-            const double r2 = ddx * ddx + ddy * ddy;
-            const int slot = cf < capf ? cf : capf;
-            pf[slot].j = j;
-            pf[slot].dx = static_cast<float>(ddx);
-            pf[slot].dy = static_cast<float>(ddy);
-            r2b[slot] = r2;
-            cf += (r2 < R2) & (j != ii);
+            lf[cf < capf ? cf : capf] = j;
+            cf += (ddx * ddx + ddy * ddy < RF2) & (j != ii);
           }
         }
-        finish(pf, r2b, std::min(cf, capf));
-        PairF* pw = &fw_[i * sfw];
+        int32_t* lw = &vfw_[i * sw];
         int cw = 0;
         for (int r = 0; r < nr; ++r) {
           for (int j = wstart[c0[r]], e = wstart[c1[r] + 1]; j < e; ++j) {
             const double ddx = per ? grid_.wrap_dx(xi - wx[j]) : xi - wx[j], ddy = yi - wy[j];
-            const double r2 = ddx * ddx + ddy * ddy;
-            // a wall particle acts only on fluid in front of it (on the side its normal points
-            // to): fluid that has run off the end of a terrain polyline falls past it freely
-            const bool front = !normals || !(ddx * wnx[j] + ddy * wny[j] < 0.0);
-            const int slot = cw < capw ? cw : capw;
-            pw[slot].j = j;
-            pw[slot].dx = static_cast<float>(ddx);
-            pw[slot].dy = static_cast<float>(ddy);
-            r2b[slot] = r2;
-            cw += (r2 < R2) & front;
+            lw[cw < capw ? cw : capw] = j;
+            cw += ddx * ddx + ddy * ddy < RW2;
           }
         }
-        finish(pw, r2b, std::min(cw, capw));
-        float* pWw = &fw_W_[i * sfw];
-        for (int k = 0, e = std::min(cw, capw); k < e; ++k) pWw[k] = static_cast<float>(K.W(std::sqrt(r2b[k])));
-        nff_[i] = cf;
-        nfw_[i] = cw;
+        nvff_[i] = cf;
+        nvfw_[i] = cw;
         mff = std::max(mff, cf);
         mfw = std::max(mfw, cw);
       }
@@ -312,12 +313,109 @@ void Solver::build_neighbours() {
       maxff = std::max(maxff, chunk_max_[2 * ch]);
       maxfw = std::max(maxfw, chunk_max_[2 * ch + 1]);
     }
-    if (maxff <= cap_ff_ && maxfw <= cap_fw_) break;
-    cap_ff_ = std::max(cap_ff_, maxff + 8);
-    cap_fw_ = std::max(cap_fw_, maxfw + 8);
+    if (maxff <= cap_vff_ && maxfw <= cap_vfw_) break;
+    cap_vff_ = std::max(cap_vff_, maxff + 8);
+    cap_vfw_ = std::max(cap_vfw_, maxfw + 8);
   }
-  stride_ff_ = cap_ff_ + 1;
-  stride_fw_ = cap_fw_ + 1;
+  // the pair lists of a step are subsets of these: same capacity
+  stride_ff_ = cap_vff_ + 1;
+  stride_fw_ = cap_vfw_ + 1;
+  xb_ = f_.x;
+  yb_ = f_.y;
+  verlet_valid_ = true;
+  ++verlet_builds_;
+}
+
+// The fluid pairs of particle i within R, from its Verlet candidates: branch-free filter (a kept
+// one advances the write position; a list never outgrows its candidates), r^2 parked in r2b and
+// F = (dW/dr) / r = cF (1 - q/2)^3 computed for the kept ones only. Run inside the continuity
+// loop, so that the list is still in L1 when its sums read it.
+inline int Solver::fluid_row(size_t i, double* r2b) {
+  const double* fx = f_.x.data();
+  const double* fy = f_.y.data();
+  const double xi = fx[i], yi = fy[i], R2 = R_ * R_;
+  const bool per = grid_.periodic_x;
+  const int32_t* lf = &vff_[i * stride_ff_];
+  PairF* pf = &ff_[i * stride_ff_];
+  int cf = 0;
+  for (int k = 0, e = nvff_[i]; k < e; ++k) {
+    const int j = lf[k];
+    const double ddx = per ? grid_.wrap_dx(xi - fx[j]) : xi - fx[j], ddy = yi - fy[j];
+    const double r2 = ddx * ddx + ddy * ddy;
+    pf[cf].j = j;
+    pf[cf].dx = static_cast<float>(ddx);
+    pf[cf].dy = static_cast<float>(ddy);
+    r2b[cf] = r2;
+    cf += r2 < R2;
+  }
+  const double cF = kernel_.cF, hinv2 = 0.5 * kernel_.inv_h;
+  for (int k = 0; k < cf; ++k) {
+    const double b = 1.0 - std::sqrt(r2b[k]) * hinv2;
+    pf[k].F = static_cast<float>(cF * b * b * b);
+  }
+  nff_[i] = cf;
+  return cf;
+}
+
+// Wall pairs of the step from the Verlet candidates (the fluid pairs are filtered in
+// continuity_and_shear()), and the wall -> fluid lists.
+void Solver::build_neighbours() {
+  if (verlet_stale()) build_verlet();
+  const size_t n = f_.size();
+  const double R2 = R_ * R_;
+  const bool per = grid_.periodic_x;
+  const bool normals = walls_have_normals_ && !w_.nx.empty();
+  const double cF = kernel_.cF, hinv2 = 0.5 * kernel_.inv_h;
+  const auto& K = kernel_;
+  const double* fx = f_.x.data();
+  const double* fy = f_.y.data();
+  const double* wx = w_.x.data();
+  const double* wy = w_.y.data();
+  const double* wnx = normals ? w_.nx.data() : nullptr;
+  const double* wny = normals ? w_.ny.data() : nullptr;
+  // The stored candidates are filtered without branches (a kept one advances the write
+  // position; a list never outgrows its candidates); r^2 is parked in a per-thread buffer and
+  // F = (dW/dr) / r = cF (1 - q/2)^3 computed for the kept ones only.
+  auto finish = [cF, hinv2](PairF* pp, const double* r2, int cnt) {
+    for (int k = 0; k < cnt; ++k) {
+      const double b = 1.0 - std::sqrt(r2[k]) * hinv2;
+      pp[k].F = static_cast<float>(cF * b * b * b);
+    }
+  };
+  const int sff = stride_ff_, sfw = stride_fw_;
+  ff_.resize(n * sff);  // filled by continuity_and_shear() (fluid_row)
+  fw_.resize(n * sfw);
+  fw_W_.resize(n * sfw);
+  nff_.resize(n);
+  nfw_.resize(n);
+  const size_t r2need = std::max(sff, sfw);
+  for (auto& b : r2buf_) if (b.size() < r2need) b.resize(r2need);
+  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int tid) {
+    double* r2b = r2buf_[tid].data();
+    for (size_t i = b_; i < e_; ++i) {
+      const double xi = fx[i], yi = fy[i];
+      const int32_t* lw = &vfw_[i * sfw];
+      PairF* pw = &fw_[i * sfw];
+      int cw = 0;
+      for (int k = 0, e = nvfw_[i]; k < e; ++k) {
+        const int j = lw[k];
+        const double ddx = per ? grid_.wrap_dx(xi - wx[j]) : xi - wx[j], ddy = yi - wy[j];
+        const double r2 = ddx * ddx + ddy * ddy;
+        // a wall particle acts only on fluid in front of it (on the side its normal points
+        // to): fluid that has run off the end of a terrain polyline falls past it freely
+        const bool front = !normals || !(ddx * wnx[j] + ddy * wny[j] < 0.0);
+        pw[cw].j = j;
+        pw[cw].dx = static_cast<float>(ddx);
+        pw[cw].dy = static_cast<float>(ddy);
+        r2b[cw] = r2;
+        cw += (r2 < R2) & front;
+      }
+      finish(pw, r2b, cw);
+      float* pWw = &fw_W_[i * sfw];
+      for (int k = 0; k < cw; ++k) pWw[k] = static_cast<float>(K.W(std::sqrt(r2b[k])));
+      nfw_[i] = cw;
+    }
+  });
   // Active walls (those with a fluid neighbour) and their fluid lists: the transpose of the
   // fluid -> wall lists (the same pairs under the same one-sided rule, r_w - r_f = -(r_f - r_w)
   // exactly); visiting the fluid in index order gives each wall its neighbours in increasing
@@ -354,6 +452,22 @@ void Solver::build_neighbours() {
       wf_W_[at] = pW[k];
     }
   }
+}
+
+std::vector<std::pair<int, int>> Solver::fluid_pairs() const {
+  std::vector<std::pair<int, int>> out;
+  for (size_t i = 0; i < f_.size(); ++i)
+    for (int k = 0; k < nff_[i]; ++k) out.emplace_back(static_cast<int>(i), ff_[i * stride_ff_ + k].j);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::pair<int, int>> Solver::wall_pairs() const {
+  std::vector<std::pair<int, int>> out;
+  for (size_t i = 0; i < f_.size(); ++i)
+    for (int k = 0; k < nfw_[i]; ++k) out.emplace_back(static_cast<int>(i), fw_[i * stride_fw_ + k].j);
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 void Solver::wall_velocity(const std::vector<double>& u, const std::vector<double>& v) {
@@ -408,13 +522,15 @@ void Solver::continuity_and_shear() {
   const double gx = c_.gx, gy = c_.gy, ic2 = 1.0 / (c0_ * c0_);
   const double *u = f_.u.data(), *v = f_.v.data(), *V = f_.V.data(), *rr = f_.rr.data();
   const double *ug = w_.ug.data(), *vg = w_.vg.data();
-  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int tid) {
+    double* r2b = r2buf_[tid].data();
     for (size_t i = b_; i < e_; ++i) {
+      const int nf = fluid_row(i, r2b);
       const double ui = u[i], vi = v[i], rhoi = f_.rho[i], r0i = f_.rho0[i], ri = rr[i];
       const double hx = gx * ic2, hy = gy * ic2;
       double div = 0, dif = 0, L00 = 0, L01 = 0, L10 = 0, L11 = 0;
       const PairF* pf = &ff_[i * stride_ff_];
-      for (int k = 0, e = nff_[i]; k < e; ++k) {
+      for (int k = 0; k < nf; ++k) {
         const PairF& q = pf[k];
         const int j = q.j;
         const double Vj = V[j];

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "slidechain_sph/case.hpp"
@@ -76,9 +77,18 @@ class Solver {
   const WallArrays& walls() const { return w_; }
   const Case& config() const { return c_; }
   long cg_iterations() const { return cg_iters_total_; }
+  // Neighbour lists of the current step (for tests): sorted (i, j) fluid-fluid pairs and
+  // (i, wall) fluid-wall pairs, and how often the Verlet lists were built.
+  std::vector<std::pair<int, int>> fluid_pairs() const;
+  std::vector<std::pair<int, int>> wall_pairs() const;
+  long verlet_builds() const { return verlet_builds_; }
+  double verlet_skin() const { return skin_; }
 
  private:
   void build_neighbours();
+  bool verlet_stale() const;
+  void build_verlet();
+  int fluid_row(size_t i, double* r2b);
   void wall_velocity(const std::vector<double>& u, const std::vector<double>& v);
   void continuity_and_shear();
   void update_state(double dt);
@@ -99,9 +109,15 @@ class Solver {
   FluidArrays f_;
   WallArrays w_;
   bool walls_have_normals_ = true;
-  // neighbour lists (fixed capacity per particle)
-  int cap_ff_ = 48, cap_fw_ = 32, cap_wf_ = 48;
-  int stride_ff_ = 49, stride_fw_ = 33, stride_wf_ = 49;  // cap + 1 (a spare slot per list)
+  // Verlet lists (candidates within R + skin of the positions xb_, yb_ at the last build;
+  // fixed capacity per particle) and the pair lists of the step (within R, same stride)
+  double skin_ = 0;
+  int cap_vff_ = 64, cap_vfw_ = 40, cap_wf_ = 48;
+  int stride_ff_ = 65, stride_fw_ = 41, stride_wf_ = 49;  // cap + 1 (a spare slot per list)
+  std::vector<int32_t> vff_, vfw_, nvff_, nvfw_;
+  std::vector<double> xb_, yb_;
+  bool verlet_valid_ = false;
+  long verlet_builds_ = 0;
   std::vector<PairF> ff_, fw_, wf_;
   std::vector<int32_t> nff_, nfw_, nwf_;
   std::vector<int32_t> active_walls_;
