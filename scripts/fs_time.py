@@ -37,7 +37,7 @@ from scripts import stability as st
 from scripts import stability_input as si
 
 
-# SSR processes at a time (FreeFEM with sequential MUMPS is single-threaded): each scan time
+# SSR processes at a time (FreeFEM with UMFPACK and the reference BLAS is single-threaded): each scan time
 # runs beside the next one on the 2-core machines.
 WORKERS = 2
 

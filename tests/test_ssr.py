@@ -274,3 +274,28 @@ def test_wet_field_from_infiltration(tmp_path):
     assert np.allclose(data[:, 2], (rho_d + theta * 1000.0) * 9.81)
     chi = np.where(psi >= 0, 1.0, 0.5)
     assert np.allclose(data[:, 3], chi * 9810.0 * psi)
+
+
+def test_ssr_bit_reproducible_on_the_park_mesh(freefem, tmp_path):
+    """Same input, same numbers (project standard): one non-converging trial on the default
+    scene's mesh with a wet state (SRF 1.62, 300 iterations) run twice must end with identical
+    increments, residuals and displacements. Data: tests/data/park_wet_field_t13886.txt.gz is
+    the SSR field (x, y, unit weight, effective pore pressure) of the default scene at t = 13886 s
+    (results/park/stability/ssr_13886/field.txt, 2026-12-13). Sequential MUMPS gives different
+    results intermittently (3 distinct endings in 3 runs of this trial at times, identical runs at
+    others: last-bit differences amplified by the plastic iteration), so this can catch it only
+    by chance; UMFPACK gave identical digits in every repeat."""
+    import gzip
+    from scripts import mesh as mh
+    from scripts import scene as sc
+    scene = sc.load_scene(Path(__file__).parent.parent / "config" / "config.yaml")
+    mh.build(scene, tmp_path / "mesh")
+    field = tmp_path / "field.txt"
+    field.write_bytes(gzip.decompress((DATA.parent / "park_wet_field_t13886.txt.gz").read_bytes()))
+    inp = si.write_input(tmp_path / "ssr.in", scene, mh.tag_table(scene), str(field))
+    runs = [st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / f"r{k}",
+                       extra=["-ssr.srf", "1.62", "-ssr.maxit", "300", "-ssr.vtk", "0"])["curve"][0]
+            for k in range(2)]
+    keys = ("converged", "iterations", "du_rel", "residual", "max_displacement_m", "plastic_points")
+    print({k: runs[0][k] for k in keys})
+    assert [runs[0][k] for k in keys] == [runs[1][k] for k in keys]
