@@ -4,11 +4,13 @@ Inputs: ``scene.json``, the mesh folder, the infiltration folder (``fields_<t>.v
 the times of scripts/infiltration_run.snapshot_times), an output folder. Method:
 - the fields (psi, theta) at any time are interpolated linearly in time between the two
   nearest snapshots; the SSR field file follows (unit weight (rho_d + theta rho_w) g and
-  effective pore pressure chi gamma_w psi, chi = S_e: scripts/stability_input.py);
+  effective pore pressure chi gamma_w psi, chi in suction by ``stability.suction_stress``:
+  scripts/stability_input.py);
 - the times analysed are chosen by scripts/fs_schedule.py (t = 0, coarse scan over the rain,
   bisection in time to ``stability.time_tolerance``; unchanged states reuse their F_S);
 - each analysed time runs the Bishop cross-check, then one SSR search (FreeFEM) started at the
-  Bishop F, in ``ssr_<t>/`` (curve.csv = displacement against SRF, summary.json, mechanism.vtu).
+  Bishop F, in ``ssr_<t>/`` (curve.csv = displacement against SRF, summary.json, mechanism.vtu);
+  two times at a time during the coarse scan (``WORKERS``).
 
 Outputs: ``fs_vs_time.csv`` (t, F_S, Bishop F, computed, wall s), ``schedule.json`` (status,
 failure time, bracket, the criterion printed with every F_S), ``failure.json`` (at failure:
