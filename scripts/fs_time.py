@@ -108,9 +108,14 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
                                      f["psi"], f["theta"])
         return fields[t]
 
+    states: dict[float, np.ndarray] = {}
+
     def state(t: float) -> np.ndarray:
-        data = np.loadtxt(field_file(t), skiprows=1)
-        return np.concatenate([data[:, 2], data[:, 3]])
+        """Unit weight and effective pore pressure at t (the state compared for reuse)."""
+        if t not in states:
+            data = np.loadtxt(field_file(t), skiprows=1)
+            states[t] = np.concatenate([data[:, 2], data[:, 3]])
+        return states[t]
 
     def evaluate(t: float) -> float:
         """F_S at t; a scan time is run together with the next scan time (two SSR processes on
