@@ -124,11 +124,12 @@ stability:
   # suction stress of S_r s = 0.13 x 9.8 kPa at the chosen psi_0 = -1 m, i.e. a strength
   # that depends on an unmeasured initial suction.
   suction_stress: effective_saturation
-  # CHOICE (iteration cap): 1000 instead of the default 500. On the wet Park states the trials
-  # near the limit creep (|R|/|F| stalls near 1 %); with 500 the bisection settled 0.2-0.3
-  # below the displacement jump and Bishop (t = 15429 s: 1.41 against 1.69); with 1000 SRF 1.60
-  # converges and 1.65 does not (docs/stability.md, "Known limit").
-  max_iterations: 1000
+  # CHOICE (iteration cap): 2000 instead of the default 500. On the wet Park states the trials
+  # near the limit creep (|R|/|F| stalls near 1 %), so the cap decides how close to the collapse
+  # a trial can still converge: F_S(t) on the plateau (t >= 257 min) was 1.64 +- 0.02 with 1000
+  # and 1.66 +- 0.01 with 2000 (Bishop 1.694); the curve took 197 and 300 s
+  # (docs/stability.md, "Known limit" and "Speed").
+  max_iterations: 2000
   # Seed paper, section 3.2: failure 140 min after rain onset in Park's experiment, 130 min in
   # Park's numerics, 145 min in the seed paper (F_S < 1 at t = 325 min); rain starts at 180 min.
   reported_failures:

@@ -39,7 +39,7 @@ from scripts import stability as st
 from scripts import stability_input as si
 
 
-# SSR processes at a time (FreeFEM with UMFPACK and the reference BLAS is single-threaded): each scan time
+# SSR processes at a time (FreeFEM with SuperLU and the reference BLAS is single-threaded): each scan time
 # runs beside the next one on the 2-core machines.
 WORKERS = 2
 
