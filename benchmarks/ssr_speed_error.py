@@ -4,8 +4,8 @@ Not a test (no assertion on time). For each element size h, meshes the Example 1
 (tests/data/ssr_references.json), runs one SSR F_S search (freefem/ssr.edp, default numerics:
 cap 500 iterations, max|dU|/max|U| < 1e-4, ||R||/||F|| < 1e-2, bisection to 0.005) and records
 nodes, P2 dofs, quadrature points, F_S, error against 1.38, trials, iterations and wall time.
-Default numerics: cold start, divergence test (window 50), search from srf_initial (0.8, step
-0.2; the tests' path, no Bishop start). The Bishop cross-check is computed once. Writes
+Default numerics: cold start, divergence test off, search from srf_initial (0.8, step 0.2;
+the tests' path, no Bishop start). The Bishop cross-check is computed once. Writes
 benchmarks/results/ssr_speed_error.{csv,json}.
 
 Usage: python benchmarks/ssr_speed_error.py [--predict W] [h ...]   (default h: 2.0 1.0 0.7 0.5 0.36)

@@ -130,6 +130,11 @@ stability:
   # and 1.66 +- 0.01 with 2000 (Bishop 1.694); the curve took 197 and 300 s
   # (docs/stability.md, "Known limit" and "Speed").
   max_iterations: 2000
+  # CHOICE (residual guard): the default 1e-2 of ||F_ext||. A cohesionless slope would call for
+  # 1e-3 (a shallow slab weighs < 1 % of the slope: docs/stability.md, "The residual guard"), but
+  # on the wet states the residual stalls near 1e-3 far below Bishop's F (SRF 1.3 at t = 15429 s
+  # needs 740 iterations), so with 1e-3 F_S(t) would measure the iteration's speed.
+  residual_tolerance: 1.0e-2
   # Seed paper, section 3.2: failure 140 min after rain onset in Park's experiment, 130 min in
   # Park's numerics, 145 min in the seed paper (F_S < 1 at t = 325 min); rain starts at 180 min.
   reported_failures:
