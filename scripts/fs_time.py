@@ -39,8 +39,8 @@ from scripts import stability as st
 from scripts import stability_input as si
 
 
-# SSR processes at a time (FreeFEM with SuperLU and the reference BLAS is single-threaded): each scan time
-# runs beside the next one on the 2-core machines.
+# SSR processes at a time (FreeFEM with SuperLU and the reference BLAS is single-threaded): during the
+# coarse scan the next scan times start whenever a process is free, on the 2-core machines.
 WORKERS = 2
 
 
@@ -118,28 +118,29 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         return states[t]
 
     def evaluate(t: float) -> float:
-        """F_S at t; a scan time is run together with the next scan time (two SSR processes on
-        the two cores). Each time's search depends on its own state only (Bishop start, cold
-        trials), so the results do not depend on the order or on which finishes first."""
-        if t in pending:
-            return finish(t, pending.pop(t).result())
-        nxt = next_scan(t)
-        if nxt is not None and WORKERS > 1:
-            pending[nxt] = pool.submit(solve, nxt)
-        return finish(t, solve(t))
+        """F_S at t. During the scan, WORKERS SSR processes run at a time (the two cores): t and
+        the next scan times that need their own SSR, each started as soon as a process is free,
+        so neither core waits for the slower of a pair. Each time's search depends on its own
+        state only (Bishop start, cold trials), so the results do not depend on the order or on
+        which finishes first."""
+        if t not in pending:
+            field_file(t)   # written here, in the main thread, never by two threads at once
+            pending[t] = pool.submit(solve, t)
+        if t == 0.0 or any(abs(g - t) < 1e-9 for g in grid):
+            look_ahead(t)
+        return finish(t, pending.pop(t).result())
 
-    def next_scan(t: float) -> float | None:
-        """The scan time after t when t is a scan time and the next one needs its own SSR."""
-        k = next((i for i, g in enumerate(grid) if abs(g - t) < 1e-9), None)
-        if k is None or k + 1 >= len(grid):
-            return None
-        g = grid[k + 1]
-        if g in rows or g in pending:
-            return None
-        s_next = state(g)
-        if any(fs_schedule.same_state(s_next, state(u), numerics["state_tolerance"]) for u in [t, *rows]):
-            return None
-        return g
+    def look_ahead(t: float) -> None:
+        """Start the scan times after t that need their own SSR, up to WORKERS runs in flight."""
+        for g in grid:
+            if len(pending) >= WORKERS:
+                return
+            if g <= t + 1e-9 or g in rows or g in pending:
+                continue
+            if any(fs_schedule.same_state(state(g), state(u), numerics["state_tolerance"])
+                   for u in [t, *rows, *pending]):
+                continue
+            pending[g] = pool.submit(solve, g)
 
     def finish(t: float, res: tuple[float, dict]) -> float:
         f, row = res
@@ -178,7 +179,7 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
     grid = [float(g) for g in np.linspace(min(t_rain, t_end), t_end, numerics["scan_times"])]
     pending: dict[float, Future] = {}
     t_run = time.perf_counter()
-    with ThreadPoolExecutor(max_workers=1) as pool:
+    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
         sched = fs_schedule.schedule(evaluate, 0.0, min(t_rain, t_end), t_end,
                                      numerics["scan_times"], numerics["time_tolerance"],
                                      state=state, state_rtol=numerics["state_tolerance"],
