@@ -5,7 +5,8 @@ The SSR (freefem/ssr.edp) factorises K_e once per search and does one solve per 
 iteration, so the solve time is most of an iteration. For each solver, two FreeFEM processes
 (benchmarks/ssr_linear_solver.edp) assemble K_e on the Park mesh (results/park/mesh/mesh.msh:
 ``snakemake -j1 results/park/mesh/mesh.msh``), factorise, and time 50 solves (median); the two
-checksums of the last solution must agree bit for bit for the solver to count as reproducible.
+checksums of the last solution must agree bit for bit for the solver to count as reproducible,
+and the relative residual ||K x - b|| / ||b|| on the free dofs says whether the solve is exact.
 Not a test (no assertion on time). Writes benchmarks/results/ssr_linear_solver.{csv,json}.
 
 Usage: python benchmarks/ssr_linear_solver.py [--skyline]   (--skyline adds FreeFEM's skyline
@@ -45,8 +46,9 @@ def run(solver: str) -> dict:
     line = next((ln for ln in proc.stdout.splitlines() if ln.startswith("result ")), None)
     if proc.returncode != 0 or line is None:
         raise RuntimeError(f"{solver}: FreeFEM failed (exit {proc.returncode}):\n{proc.stdout[-2000:]}")
-    _, factor, solve, dofs, chk = line.split()
-    return {"factor_s": float(factor), "solve_ms": float(solve), "dofs": int(dofs), "checksum": chk}
+    _, factor, solve, dofs, chk, res = line.split()
+    return {"factor_s": float(factor), "solve_ms": float(solve), "dofs": int(dofs), "checksum": chk,
+            "relative_residual": float(res)}
 
 
 def main(argv: list[str]) -> int:
@@ -59,13 +61,14 @@ def main(argv: list[str]) -> int:
         a, b = run(s), run(s)
         row = {"solver": s, "dofs": a["dofs"], "factor_s": round(min(a["factor_s"], b["factor_s"]), 4),
                "solve_ms_median": round(min(a["solve_ms"], b["solve_ms"]), 3),
-               "reproducible": a["checksum"] == b["checksum"], "checksums": [a["checksum"], b["checksum"]]}
+               "reproducible": a["checksum"] == b["checksum"], "checksums": [a["checksum"], b["checksum"]],
+               "relative_residual": max(a["relative_residual"], b["relative_residual"])}
         rows.append(row)
         print(f"{s:8s} dofs {row['dofs']}  factorise {row['factor_s']:.3f} s  solve {row['solve_ms_median']:.2f} ms"
-              f"  reproducible {row['reproducible']}")
+              f"  reproducible {row['reproducible']}  ||Kx-b||/||b|| {row['relative_residual']:.2e}")
     OUT.mkdir(parents=True, exist_ok=True)
     with open(OUT / "ssr_linear_solver.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["solver", "dofs", "factor_s", "solve_ms_median", "reproducible"])
+        w = csv.DictWriter(f, fieldnames=["solver", "dofs", "factor_s", "solve_ms_median", "reproducible", "relative_residual"])
         w.writeheader()
         for r in rows:
             w.writerow({k: r[k] for k in w.fieldnames})

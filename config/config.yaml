@@ -124,16 +124,16 @@ stability:
   # suction stress of S_r s = 0.13 x 9.8 kPa at the chosen psi_0 = -1 m, i.e. a strength
   # that depends on an unmeasured initial suction.
   suction_stress: effective_saturation
-  # CHOICE (iteration cap): 2000 instead of the default 500. On the wet Park states the trials
+  # CHOICE (iteration cap): 1000 instead of the default 500. On the wet Park states the trials
   # near the limit creep (|R|/|F| stalls near 1 %), so the cap decides how close to the collapse
-  # a trial can still converge: F_S(t) on the plateau (t >= 257 min) was 1.64 +- 0.02 with 1000
-  # and 1.66 +- 0.01 with 2000 (Bishop 1.694); the curve took 197 and 300 s
-  # (docs/stability.md, "Known limit" and "Speed").
-  max_iterations: 2000
+  # a trial can still converge: F_S(t) on the plateau (t >= 257 min) was 1.636-1.648 with 1000
+  # and 1.655-1.667 with 2000 (Bishop 1.694); the curve took 539 and 952 s on 2 cores
+  # (docs/stability.md, "Speed" and "Known limit"). 500 gave 1.41 at t = 15429 s.
+  max_iterations: 1000
   # CHOICE (residual guard): the default 1e-2 of ||F_ext||. A cohesionless slope would call for
   # 1e-3 (a shallow slab weighs < 1 % of the slope: docs/stability.md, "The residual guard"), but
   # on the wet states the residual stalls near 1e-3 far below Bishop's F (SRF 1.3 at t = 15429 s
-  # needs 740 iterations), so with 1e-3 F_S(t) would measure the iteration's speed.
+  # needs 969 iterations), so with 1e-3 F_S(t) would measure the iteration's speed.
   residual_tolerance: 1.0e-2
   # Seed paper, section 3.2: failure 140 min after rain onset in Park's experiment, 130 min in
   # Park's numerics, 145 min in the seed paper (F_S < 1 at t = 325 min); rain starts at 180 min.

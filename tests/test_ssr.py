@@ -175,13 +175,8 @@ def test_ssr_griffiths_lane_example1(freefem, tmp_path):
 
 def test_ssr_path_independent_and_criterion_recorded(freefem, tmp_path):
     """Cold start: F_S does not depend on where the search starts (default 0.8 + 0.2 steps against
-    a Bishop-style start at 1.378 with steps 0.04 doubling), within twice srf_tolerance; every
-    curve.csv row and summary.json state the criterion, early stop included.
-
-    Why twice: the trials nearest the collapse converge just under the cap, so the outcome is not
-    monotone in SRF over a band of a few 1e-3 (SuperLU, 2026-12-13: SRF 1.378 fails at 500
-    iterations, 1.38125 converges in 483; F_S 1.3828 and 1.3768 from the two starts). The warm
-    start this test guards against moved F_S by 0.015 (1.398 against 1.383)."""
+    a Bishop-style start at 1.378 with steps 0.04 doubling), within srf_tolerance; every curve.csv
+    row and summary.json state the criterion, early stop included."""
     case = REF["griffiths_lane_ex1"]
     info = st.build_section_mesh(case["scene"], tmp_path / "mesh", 1.0)
     inp = si.write_input(tmp_path / "ssr.in", case["scene"], info["tags"])
@@ -189,7 +184,7 @@ def test_ssr_path_independent_and_criterion_recorded(freefem, tmp_path):
     b = st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / "b", {"srf_initial": 1.378, "srf_step": 0.04},
                    extra=["-ssr.vtk", "0", "-ssr.grow", "2"])
     print(st.format_fs(a), "|", st.format_fs(b))
-    assert abs(a["factor_of_safety"] - b["factor_of_safety"]) <= 2 * 0.005 + 1e-9
+    assert abs(a["factor_of_safety"] - b["factor_of_safety"]) <= 0.005 + 1e-9
     for s in (a, b):
         c = s["criterion"]
         # the divergence test is off by default (it cut a wet Park trial that converges in 491
@@ -229,7 +224,7 @@ def test_ssr_infinite_slope(freefem, tmp_path):
     """SSR on the cohesionless slope against tan(phi)/tan(beta), within 3 %, with the residual
     guard at 1e-3 of ||F_ext||. The shallow slab that slides on a c = 0 slope weighs well under
     1 % of the slope, so the default guard (1e-2) lets trials above the analytic F "converge"
-    with the slab out of balance: 1.6484 (+3.9 %) on this mesh, on meshes twice as fine at the
+    with the slab out of balance: 1.6453 (+3.7 %) on this mesh, on meshes twice as fine at the
     surface and with cap 1000 alike; 1e-3 gives 1.6172 (+1.95 %), 1e-3 with tol 1e-5 and cap
     2000 1.6016 (+0.96 %) (2026-12-13, docs/stability.md "Non-convergence criterion")."""
     case = REF["infinite_slope"]
@@ -237,7 +232,6 @@ def test_ssr_infinite_slope(freefem, tmp_path):
     rel = s["factor_of_safety"] / case["fs_reference"] - 1.0
     print(st.format_fs(s), f"analytic {case['fs_reference']:.4f}, {100 * rel:+.2f} %")
     assert abs(rel) <= case["tolerance_relative"]
-
 
 
 def test_ssr_field_file_matches_region_values(freefem, tmp_path):
