@@ -17,22 +17,17 @@ from typing import Any, Mapping, Sequence
 BOUNDARY_TYPES = ("no_flow", "rainfall", "pressure_head", "total_head", "free_drainage", "seepage_face")
 NEEDS_VALUE = ("pressure_head", "total_head")
 
+def _schema_defaults() -> dict[str, Any]:
+    """The ``infiltration`` block's defaults, read from the scene schema (its one definition:
+    units, bounds and meaning of each key are there, workflow/schemas/scene.schema.yaml)."""
+    from scripts import scene as sc
+
+    props = sc.load_schema()["properties"]["infiltration"]["properties"]
+    return {key: sub["default"] for key, sub in props.items()}
+
+
 #: Numerical settings of the solver, with the defaults used when the scene leaves them out.
-NUMERICS_DEFAULTS: dict[str, Any] = {
-    "dt_initial": 1.0,      # s, first time step
-    "dt_min": 1e-3,         # s, hard floor: below it the run stops with exit code 3
-    "dt_max": 60.0,         # s, ceiling
-    "max_iterations": 20,   # Picard iterations before a step is rejected
-    "tol_head": 1e-5,       # m, max |psi^(m+1) - psi^m|
-    "tol_theta": 1e-9,      # -, max |residual| dt / m_i on free nodes (water-content units)
-    "dt_grow": 1.3,         # factor when the step took <= iter_low iterations
-    "dt_shrink": 0.5,       # factor when >= iter_high iterations, and on rejection
-    "iter_low": 5,
-    "iter_high": 10,
-    "ponding": True,        # rainfall switches to psi = 0 when the soil cannot take it
-    "mass_tolerance": 1e-6, # -, final cumulative relative mass error above which the run fails (exit 5)
-    "element": "P1",
-}
+NUMERICS_DEFAULTS: dict[str, Any] = _schema_defaults()
 
 
 def _num(value: Any, what: str) -> float:
