@@ -60,7 +60,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from scripts import foam_case as fc  # noqa: E402  (run_tool: log per tool, FoamError on failure/NaN)
+from scripts import foam_case as fc  # noqa: E402  (run_tool: log per tool, FoamError on failure/NaN; time_dirs)
 from scripts.toolenv import apply_env  # noqa: E402
 
 import sph_dam_break as sph  # noqa: E402  (write_dam_break, run_case: the SPH benchmark's own case)
@@ -271,17 +271,13 @@ def read_samples(case: Path) -> dict[str, np.ndarray]:
     """Front and residual wall height against time from postProcessing/rows/<t>/*.xy."""
     base = case / "postProcessing" / "rows"
     rows = []
-    for d in base.iterdir():
-        try:
-            t = float(d.name)
-        except ValueError:
-            continue
+    for name in fc.time_dirs(base):   # t > 0, in time order
+        d, t = base / name, float(name)
         b = np.loadtxt(d / "bottom_alpha.water.xy")
         w = np.loadtxt(d / "wall_alpha.water.xy")
         rows.append((t, crossing(b[:, 0], b[:, 1], True), crossing(w[:, 0], w[:, 1], False)))
-    rows.sort()
-    if rows[0][0] > 0:  # the initial state, exact by construction (setFields box, cells divide a)
-        rows.insert(0, (0.0, A, 2 * A))
+    # the initial state, exact by construction (setFields box, cells divide a)
+    rows.insert(0, (0.0, A, 2 * A))
     arr = np.array(rows)
     return {"t": arr[:, 0], "front": arr[:, 1], "height": arr[:, 2]}
 

@@ -160,8 +160,7 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         wall = time.perf_counter() - t0
         print(f"t = {t:.0f} s: {st.format_fs(summary)}", flush=True)
         row = {"bishop": summary.get("bishop", {}).get("factor_of_safety", float("nan")),
-               "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"],
-               "fs": summary["factor_of_safety"]}
+               "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"]}
         # Searches that leave the SRF range report its bound: below srf_min (< 1, failed) or
         # above srf_max (> 1, stable); the status column says which.
         if summary["status"] == "unstable_below_srfmin":

@@ -10,8 +10,9 @@ shear strain at the smallest non-converged SRF).
 Why one FreeFEM run per F_S (not one per trial SRF): a trial costs 0.01-4 s, while starting
 FreeFEM, reading the mesh, assembling and factorising the elastic matrix costs 0.5-1 s; in one
 process the factorisation is reused by every iteration of every trial. Every trial starts from
-the unloaded state (cold start), so F_S does not depend on the order of the trials; trials that
-make no progress stop early (divergence test). See docs/stability.md.
+the unloaded state (cold start), so F_S does not depend on the order of the trials; a failed
+trial runs to the iteration cap (the early divergence and prediction tests are opt-in). See
+docs/stability.md.
 
 Entry: ``python -m scripts.stability SCENE.yaml MESHDIR OUTDIR``.
 """

@@ -224,8 +224,8 @@ def test_ssr_infinite_slope(freefem, tmp_path):
     """SSR on the cohesionless slope against tan(phi)/tan(beta), within 3 %, with the residual
     guard at 1e-3 of ||F_ext||. The shallow slab that slides on a c = 0 slope weighs well under
     1 % of the slope, so the default guard (1e-2) lets trials above the analytic F "converge"
-    with the slab out of balance: 1.6453 (+3.7 %) on this mesh, on meshes twice as fine at the
-    surface and with cap 1000 alike; 1e-3 gives 1.6172 (+1.95 %), 1e-3 with tol 1e-5 and cap
+    with the slab out of balance: 1.6453 (+3.7 %) on this mesh, on meshes finer at the surface
+    (0.25, 0.2 m) and with cap 1000 alike; 1e-3 gives 1.6172 (+1.95 %), 1e-3 with tol 1e-5 and cap
     2000 1.6016 (+0.96 %) (2026-12-13, docs/stability.md "Non-convergence criterion")."""
     case = REF["infinite_slope"]
     s = ssr_case("infinite_slope", tmp_path, {"srf_initial": 1.4, "srf_step": 0.1, "residual_tolerance": 1e-3})

@@ -32,6 +32,15 @@ void permute(std::vector<T>& a, const std::vector<int32_t>& order, std::vector<T
   for (size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
   a.swap(tmp);
 }
+
+// F = (dW/dr) / r = cF (1 - q/2)^3 of the first cnt pairs of a list, from their r^2 parked in
+// r2 (q = r / h, hinv2 = 1 / (2 h)): computed for the kept pairs only, after the filter.
+inline void set_pair_F(PairF* p, const double* r2, int cnt, double cF, double hinv2) {
+  for (int k = 0; k < cnt; ++k) {
+    const double b = 1.0 - std::sqrt(r2[k]) * hinv2;
+    p[k].F = static_cast<float>(cF * b * b * b);
+  }
+}
 }  // namespace
 
 double block_sum(size_t n, const double* a) {
@@ -348,11 +357,7 @@ inline int Solver::fluid_row(size_t i, double* r2b) {
     r2b[cf] = r2;
     cf += r2 < R2;
   }
-  const double cF = kernel_.cF, hinv2 = 0.5 * kernel_.inv_h;
-  for (int k = 0; k < cf; ++k) {
-    const double b = 1.0 - std::sqrt(r2b[k]) * hinv2;
-    pf[k].F = static_cast<float>(cF * b * b * b);
-  }
+  set_pair_F(pf, r2b, cf, kernel_.cF, 0.5 * kernel_.inv_h);
   nff_[i] = cf;
   return cf;
 }
@@ -375,13 +380,7 @@ void Solver::build_neighbours() {
   const double* wny = normals ? w_.ny.data() : nullptr;
   // The stored candidates are filtered without branches (a kept one advances the write
   // position; a list never outgrows its candidates); r^2 is parked in a per-thread buffer and
-  // F = (dW/dr) / r = cF (1 - q/2)^3 computed for the kept ones only.
-  auto finish = [cF, hinv2](PairF* pp, const double* r2, int cnt) {
-    for (int k = 0; k < cnt; ++k) {
-      const double b = 1.0 - std::sqrt(r2[k]) * hinv2;
-      pp[k].F = static_cast<float>(cF * b * b * b);
-    }
-  };
+  // F computed for the kept ones only (set_pair_F).
   const int sff = stride_ff_, sfw = stride_fw_;
   ff_.resize(n * sff);  // filled by continuity_and_shear() (fluid_row)
   fw_.resize(n * sfw);
@@ -410,7 +409,7 @@ void Solver::build_neighbours() {
         r2b[cw] = r2;
         cw += (r2 < R2) & front;
       }
-      finish(pw, r2b, cw);
+      set_pair_F(pw, r2b, cw, cF, hinv2);
       float* pWw = &fw_W_[i * sfw];
       for (int k = 0; k < cw; ++k) pWw[k] = static_cast<float>(K.W(std::sqrt(r2b[k])));
       nfw_[i] = cw;
