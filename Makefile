@@ -3,6 +3,7 @@ SHELL := /bin/bash
 include tools.env
 export $(shell sed -n 's/^\([A-Z_][A-Z0-9_]*\)=.*/\1/p' tools.env)
 FF_INCLUDEPATH := $(CURDIR)/freefem/include
+FF_LOADPATH := $(CURDIR)/build/freefem;/usr/lib/freefem++
 VENV := .venv/bin
 CONFIG ?= config/config.yaml
 JOBS ?= 2

@@ -2,7 +2,9 @@
 run-to-run reproducibility, for the sparse solvers FreeFEM offers here.
 
 The SSR (freefem/ssr.edp) factorises K_e once per search and does one solve per plastic
-iteration, so the solve time is most of an iteration. For each solver, two FreeFEM processes
+iteration. Solvers: umfpacknr (UMFPACK without iterative refinement, the repository's plugin
+freefem/plugins/UMFPACKNR.cpp: what the SSR uses), umfpack (FreeFEM's built-in UMFPACK, with
+UMFPACK's default two refinement steps), MUMPS_seq, SuperLU (plugins), skyline Cholesky. For each solver, two FreeFEM processes
 (benchmarks/ssr_linear_solver.edp) assemble K_e on the Park mesh (results/park/mesh/mesh.msh:
 ``snakemake -j1 results/park/mesh/mesh.msh``), factorise, and time 50 solves (median); the two
 checksums of the last solution must agree bit for bit for the solver to count as reproducible,
@@ -34,7 +36,8 @@ MESH = ROOT / "results" / "park" / "mesh" / "mesh.msh"
 OUT = ROOT / "benchmarks" / "results"
 
 
-PLUGIN = {"superlu": 'load "SuperLu"', "mumps": 'load "MUMPS_seq"', "umfpack": "", "skyline": ""}
+PLUGIN = {"superlu": 'load "SuperLu"', "mumps": 'load "MUMPS_seq"', "umfpack": "", "skyline": "",
+          "umfpacknr": 'load "UMFPACKNR"'}   # UMFPACKNR: freefem/plugins, built by scripts/setup.sh
 
 
 def run(solver: str) -> dict:
@@ -55,7 +58,7 @@ def main(argv: list[str]) -> int:
     if not MESH.exists():
         print(f"error: {MESH} missing; run `snakemake -j1 results/park/mesh/mesh.msh` first")
         return 1
-    solvers = ["superlu", "umfpack", "mumps"] + (["skyline"] if "--skyline" in argv else [])
+    solvers = ["umfpacknr", "umfpack", "mumps", "superlu"] + (["skyline"] if "--skyline" in argv else [])
     rows = []
     for s in solvers:
         a, b = run(s), run(s)

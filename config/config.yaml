@@ -127,7 +127,8 @@ stability:
   # CHOICE (iteration cap): 1000 instead of the default 500. On the wet Park states the trials
   # near the limit creep (|R|/|F| stalls near 1 %), so the cap decides how close to the collapse
   # a trial can still converge: F_S(t) on the plateau (t >= 257 min) was 1.636-1.648 with 1000
-  # and 1.655-1.667 with 2000 (Bishop 1.694); the curve took 539 and 952 s on 2 cores
+  # and 1.655-1.667 with 2000 (Bishop 1.694; FreeFEM's UMFPACK, when the curve took 539 and 952 s
+  # on 2 cores); with the shipped solver and return mapping the curve takes 112 s with 1000
   # (docs/stability.md, "Speed" and "Known limit"). 500 gave 1.41 or 1.62 at t = 15429 s,
   # depending on the search start (MUMPS, 2026-12-13).
   max_iterations: 1000

@@ -22,6 +22,7 @@ around the best circle. Pure functions, numpy only.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Callable, Mapping
@@ -74,36 +75,43 @@ class Circle:
     x_exit: float
 
 
-def _surface_interval(sec: Section, xc: float, yc: float, r: float,
-                      nsample: int = 200) -> tuple[float, float] | None:
-    """The x-range where the circle's lower arc lies below the ground surface (longest run)."""
-    x0, x1 = max(sec.x_left, xc - r), min(sec.x_right, xc + r)
-    if x1 <= x0:
-        return None
-    x = np.linspace(x0, x1, nsample)
-    arc = yc - np.sqrt(np.maximum(r * r - (x - xc) ** 2, 0.0))
+def _surface_intervals(sec: Section, xc: np.ndarray, yc: np.ndarray, r: np.ndarray,
+                       nsample: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each circle, the x-range where its lower arc lies below the ground surface (the longest
+    run of nsample samples; the first if two are as long), its ends interpolated linearly.
+    Returns (ok, x_a, x_b); ok is False where the arc does not cut the ground in at least three
+    samples or leaves the section through a side wall."""
+    x0, x1 = np.maximum(sec.x_left, xc - r), np.minimum(sec.x_right, xc + r)
+    ok = x1 > x0
+    step = (x1 - x0) / (nsample - 1)
+    x = np.arange(nsample)[None, :] * step[:, None] + x0[:, None]     # = np.linspace per row
+    x[:, -1] = x1
+    arc = yc[:, None] - np.sqrt(np.maximum(r[:, None] ** 2 - (x - xc[:, None]) ** 2, 0.0))
     d = sec.y(0, x) - arc
     inside = d > 0
-    if not inside.any():
-        return None
-    # longest contiguous run of "inside"
-    idx = np.flatnonzero(np.diff(np.concatenate([[0], inside.astype(int), [0]])))
-    starts, ends = idx[0::2], idx[1::2] - 1
-    k = int(np.argmax(ends - starts))
-    i0, i1 = starts[k], ends[k]
-    if i1 - i0 < 2:
-        return None
+    run = np.zeros(len(r), dtype=int)
+    best_len = np.zeros(len(r), dtype=int)
+    best_end = np.zeros(len(r), dtype=int)
+    for j in range(nsample):          # length of the run ending at j; keep the first longest
+        run = (run + 1) * inside[:, j]
+        longer = run > best_len
+        best_len[longer] = run[longer]
+        best_end[longer] = j
+    i1 = best_end
+    i0 = best_end - best_len + 1
+    ok &= (best_len > 0) & (i1 - i0 >= 2)
+    rows = np.arange(len(r))
 
-    def root(ia: int, ib: int) -> float:  # linear interpolation of d = 0 between samples
-        da, db = d[ia], d[ib]
-        return float(x[ia] + (x[ib] - x[ia]) * da / (da - db)) if da != db else float(x[ia])
+    def root(ia: np.ndarray, ib: np.ndarray) -> np.ndarray:   # d = 0 between two samples
+        xa_, xb_, da, db = x[rows, ia], x[rows, ib], d[rows, ia], d[rows, ib]
+        same = da == db
+        return np.where(same, xa_, xa_ + (xb_ - xa_) * da / np.where(same, 1.0, da - db))
 
-    xa = root(i0 - 1, i0) if i0 > 0 else float(x[0])
-    xb = root(i1, i1 + 1) if i1 < nsample - 1 else float(x[-1])
+    xa = np.where(i0 > 0, root(np.maximum(i0 - 1, 0), i0), x[:, 0])
+    xb = np.where(i1 < nsample - 1, root(i1, np.minimum(i1 + 1, nsample - 1)), x[:, -1])
     # a circle leaving the section through a side wall is not admissible
-    if (i0 == 0 and x[0] > xc - r + 1e-9) or (i1 == nsample - 1 and x[-1] < xc + r - 1e-9):
-        return None
-    return xa, xb
+    wall = ((i0 == 0) & (x[:, 0] > xc - r + 1e-9)) | ((i1 == nsample - 1) & (x[:, -1] < xc + r - 1e-9))
+    return ok & ~wall, xa, xb
 
 
 def _layer_index(sec: Section, x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -115,26 +123,36 @@ def _layer_index(sec: Section, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.minimum(k, nl - 1)
 
 
+@functools.lru_cache(maxsize=None)
 def _gauss(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre points and weights on [0, 1] (cached: computing them cost a third of a search)."""
     t, w = np.polynomial.legendre.leggauss(n)
     return 0.5 * (t + 1.0), 0.5 * w
 
 
-def bishop_fs(sec: Section, xc: float, yc: float, r: float, nslices: int = 60,
-              gamma: Field | None = None, p_star: Field | None = None,
-              tol: float = 1e-6, max_iter: int = 100) -> tuple[float, float, float]:
-    """Bishop simplified F for one circle; (F, x_entry, x_exit). F = inf if not admissible."""
-    iv = _surface_interval(sec, xc, yc, r)
-    if iv is None:
-        return math.inf, math.nan, math.nan
-    xa, xb = iv
-    edges = np.linspace(xa, xb, nslices + 1)
-    xm = 0.5 * (edges[:-1] + edges[1:])
-    b = edges[1] - edges[0]
-    yb = yc - np.sqrt(np.maximum(r * r - (xm - xc) ** 2, 0.0))
+def bishop_fs_many(sec: Section, xc: np.ndarray, yc: np.ndarray, r: np.ndarray, nslices: int = 60,
+                   gamma: Field | None = None, p_star: Field | None = None,
+                   tol: float = 1e-6, max_iter: int = 100) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Bishop simplified F of many circles at once (arrays of centres and radii, evaluated
+    together: one circle at a time cost ~0.4 ms of Python overhead each, 12 000 per search).
+    Returns (F, x_entry, x_exit); F = inf where the circle is not admissible."""
+    xc, yc, r = (np.atleast_1d(np.asarray(a, float)) for a in (xc, yc, r))
+    n = len(r)
+    fs = np.full(n, math.inf)
+    ok, xa_all, xb_all = _surface_intervals(sec, xc, yc, r)
+    xa_out, xb_out = np.where(ok, xa_all, math.nan), np.where(ok, xb_all, math.nan)
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return fs, xa_out, xb_out
+    xc, yc, r, xa, xb = xc[idx], yc[idx], r[idx], xa_all[idx], xb_all[idx]
+    step = (xb - xa) / nslices
+    edges = np.arange(nslices + 1)[None, :] * step[:, None] + xa[:, None]   # = np.linspace per row
+    edges[:, -1] = xb
+    xm = 0.5 * (edges[:, :-1] + edges[:, 1:])
+    b = (edges[:, 1] - edges[:, 0])[:, None]
+    yb = yc[:, None] - np.sqrt(np.maximum(r[:, None] ** 2 - (xm - xc[:, None]) ** 2, 0.0))
     ys = sec.y(0, xm)
-    if np.any(yb < sec.y(len(sec.polylines) - 1, xm) - 1e-9):
-        return math.inf, xa, xb          # below the base of the model
+    valid = ~np.any(yb < sec.y(len(sec.polylines) - 1, xm) - 1e-9, axis=1)   # above the model's base
     h = np.maximum(ys - yb, 0.0)
     if gamma is None:
         w = np.zeros_like(xm)
@@ -145,28 +163,53 @@ def bishop_fs(sec: Section, xc: float, yc: float, r: float, nslices: int = 60,
         w *= b
     else:
         t, wt = _gauss(8)
-        yy = yb[:, None] + h[:, None] * t[None, :]
-        w = b * h * (gamma(np.repeat(xm, 8).reshape(-1, 8), yy) @ wt)
+        yy = yb[..., None] + h[..., None] * t
+        xx = np.broadcast_to(xm[..., None], yy.shape)
+        w = b * h * (np.asarray(gamma(xx, yy), float) @ wt)
     k = _layer_index(sec, xm, yb + 1e-9)
     c, tphi = sec.cohesion[k], sec.tan_phi[k]
     u = np.zeros_like(xm) if p_star is None else np.asarray(p_star(xm, yb), float)
-    sin_a = sec.facing * (xc - xm) / r
+    sin_a = sec.facing * (xc[:, None] - xm) / r[:, None]
     cos_a = np.sqrt(np.maximum(1.0 - sin_a ** 2, 0.0))
-    drive = float(np.sum(w * sin_a))
-    if drive <= 0:
-        return math.inf, xa, xb
+    drive = np.sum(w * sin_a, axis=1)
+    valid &= drive > 0
     num = c * b + np.maximum(w - u * b, 0.0) * tphi
-    f = 1.0
-    for _ in range(max_iter):
-        m = cos_a + sin_a * tphi / f
-        if np.any(m < M_ALPHA_MIN):
-            return math.inf, xa, xb
-        fn = float(np.sum(num / m)) / drive
-        if abs(fn - f) < tol * fn:
-            f = fn
+    f = np.ones(len(idx))
+    active = valid.copy()
+    for _ in range(max_iter):         # fixed point on F, circle by circle until each converges
+        if not active.any():
             break
-        f = fn
-    return f, xa, xb
+        m = cos_a + sin_a * tphi / f[:, None]
+        steep = active & np.any(m < M_ALPHA_MIN, axis=1)
+        valid &= ~steep
+        active &= ~steep
+        fn = np.sum(num / m, axis=1) / np.where(drive > 0, drive, 1.0)
+        done = active & (np.abs(fn - f) < tol * fn)
+        f = np.where(active, fn, f)
+        active &= ~done
+    fs[idx] = np.where(valid, f, math.inf)
+    return fs, xa_out, xb_out
+
+
+def bishop_fs(sec: Section, xc: float, yc: float, r: float, nslices: int = 60,
+              gamma: Field | None = None, p_star: Field | None = None,
+              tol: float = 1e-6, max_iter: int = 100) -> tuple[float, float, float]:
+    """Bishop simplified F for one circle; (F, x_entry, x_exit). F = inf if not admissible."""
+    f, xa, xb = bishop_fs_many(sec, xc, yc, r, nslices, gamma, p_star, tol, max_iter)
+    return float(f[0]), float(xa[0]), float(xb[0])
+
+
+def _best_of(sec: Section, best: Circle, xc: np.ndarray, yc: np.ndarray, r: np.ndarray,
+             nslices: int, gamma: Field | None, p_star: Field | None, chunk: int = 1024) -> Circle:
+    """The first circle of the list with the lowest F, if lower than ``best`` (else ``best``)."""
+    for s in range(0, len(r), chunk):
+        f, xa, xb = bishop_fs_many(sec, xc[s:s + chunk], yc[s:s + chunk], r[s:s + chunk], nslices,
+                                   gamma, p_star)
+        i = int(np.argmin(f))
+        if f[i] < best.fs:
+            best = Circle(float(xc[s + i]), float(yc[s + i]), float(r[s + i]), float(f[i]),
+                          float(xa[i]), float(xb[i]))
+    return best
 
 
 def search(sec: Section, gamma: Field | None = None, p_star: Field | None = None,
@@ -178,6 +221,7 @@ def search(sec: Section, gamma: Field | None = None, p_star: Field | None = None
     ``box`` = (x0, x1, y0, y1) for the centres; default: over the whole section, from the crest
     lowest surface point up to twice the section height above the crest. Radii: tangent to
     ``n_radii`` levels between ``min_depth`` below the surface under the centre and the base.
+    Ties keep the first circle in the order centre x, centre y, radius.
     """
     surf = sec.polylines[0]
     base_y = float(np.min(sec.polylines[-1][:, 1]))
@@ -188,22 +232,20 @@ def search(sec: Section, gamma: Field | None = None, p_star: Field | None = None
     x0, x1, y0, y1 = box
     best = Circle(math.nan, math.nan, math.nan, math.inf, math.nan, math.nan)
     for level in range(refinements + 1):
-        xs = np.linspace(x0, x1, n_centres)
-        ys = np.linspace(y0, y1, n_centres)
-        for xc in xs:
-            for yc in ys:
-                ys_here = float(np.interp(xc, surf[:, 0], surf[:, 1]))
-                # tangent levels: from just below the surface vertically under the centre
-                # down to the base; radius = yc - level
-                lv_top = min(ys_here, top_y) - min_depth
-                levels = np.linspace(base_y, lv_top, n_radii)
-                for lev in levels:
-                    r = yc - lev
-                    if r <= 0:
-                        continue
-                    f, xa, xb = bishop_fs(sec, xc, yc, r, nslices, gamma, p_star)
-                    if f < best.fs:
-                        best = Circle(float(xc), float(yc), float(r), f, xa, xb)
+        cx, cy, cr = [], [], []
+        for xc in np.linspace(x0, x1, n_centres):
+            ys_here = float(np.interp(xc, surf[:, 0], surf[:, 1]))
+            # tangent levels: from just below the surface vertically under the centre down to
+            # the base; radius = yc - level
+            levels = np.linspace(base_y, min(ys_here, top_y) - min_depth, n_radii)
+            for yc in np.linspace(y0, y1, n_centres):
+                r = yc - levels
+                r = r[r > 0]
+                cx.append(np.full(r.size, xc))
+                cy.append(np.full(r.size, yc))
+                cr.append(r)
+        best = _best_of(sec, best, np.concatenate(cx), np.concatenate(cy), np.concatenate(cr),
+                        nslices, gamma, p_star)
         if not math.isfinite(best.fs):
             break
         hx, hy = (x1 - x0) / max(n_centres - 1, 1), (y1 - y0) / max(n_centres - 1, 1)
@@ -211,10 +253,9 @@ def search(sec: Section, gamma: Field | None = None, p_star: Field | None = None
         y0, y1 = max(best.yc - 2.0 * hy, low_y), best.yc + 2.0 * hy
     # final radius polish at the best centre
     if math.isfinite(best.fs):
-        for r in np.linspace(0.9 * best.r, 1.1 * best.r, 41):
-            f, xa, xb = bishop_fs(sec, best.xc, best.yc, float(r), nslices, gamma, p_star)
-            if f < best.fs:
-                best = Circle(best.xc, best.yc, float(r), f, xa, xb)
+        r = np.linspace(0.9 * best.r, 1.1 * best.r, 41)
+        best = _best_of(sec, best, np.full(r.size, best.xc), np.full(r.size, best.yc), r,
+                        nslices, gamma, p_star)
     return best
 
 

@@ -39,8 +39,9 @@ from scripts import stability as st
 from scripts import stability_input as si
 
 
-# SSR processes at a time (FreeFEM with UMFPACK and the reference BLAS is single-threaded): during the
-# coarse scan the next scan times start whenever a process is free, on the 2-core machines.
+# SSR processes at a time (one SSR is single-threaded: UMFPACK on the reference BLAS, the compiled
+# return mapping): during the coarse scan the next scan times start whenever a process is free,
+# on the 2-core machines.
 WORKERS = 2
 
 

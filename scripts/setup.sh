@@ -3,11 +3,12 @@
 #   1. Debian packages (apt-get, only those not installed);
 #   2. the Python environment .venv from requirements.txt (re-installed when that file changes);
 #   3. the in-repo SPH solver (CMake, build/sph) when sph/ exists;
-#   4. the OpenFOAM viscosity library (build/openfoam, scripts/build_openfoam_lib.sh).
+#   4. the FreeFEM plugins freefem/plugins/*.cpp (ff-c++, build/freefem; FF_LOADPATH in tools.env);
+#   5. the OpenFOAM viscosity library (build/openfoam, scripts/build_openfoam_lib.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-APT_PACKAGES=(freefem++ libfreefem++ openfoam libopenfoam g++ cmake ninja-build libgtest-dev
+APT_PACKAGES=(freefem++ libfreefem++ libfreefem++-dev openfoam libopenfoam g++ cmake ninja-build libgtest-dev
               python3-venv)
 
 missing=()
@@ -40,6 +41,20 @@ if [ -f sph/CMakeLists.txt ]; then
   fi
   cmake --build build/sph -j 2 > build/sph-build.log 2>&1 || { tail -40 build/sph-build.log; exit 1; }
 fi
+# FreeFEM plugins: rebuilt when the source is newer than the library. A plugin that calls UMFPACK
+# (UMFPACKNR) is linked to the library FreeFEM itself uses, found through ldconfig.
+umfpack_so=$(ldconfig -p | awk '/libumfpack\.so\.5 /{print $NF; exit}')
+mkdir -p build/freefem
+for src in freefem/plugins/*.cpp; do
+  [ -e "$src" ] || continue
+  so="build/freefem/$(basename "${src%.cpp}").so"
+  if [ ! -f "$so" ] || [ "$src" -nt "$so" ]; then
+    echo "setup: building FreeFEM plugin $so"
+    libs=(); grep -q "umfpack_di_" "$src" && libs=("$umfpack_so")
+    ( cd build/freefem && ff-c++ "../../$src" "${libs[@]}" > "$(basename "${src%.cpp}").log" 2>&1 ) \
+      || { tail -40 "build/freefem/$(basename "${src%.cpp}").log"; exit 1; }
+  fi
+done
 if [ -f openfoam_case/viscosity/slidechainRheology.C ]; then
   bash scripts/build_openfoam_lib.sh
 fi

@@ -138,6 +138,46 @@ def test_return_mapping_selftest(freefem):
     assert "selftest passed" in proc.stdout
 
 
+UMFPACKNR_CHECK = """
+load "UMFPACKNR"
+mesh Th = square(40, 12, [3*x, y]);
+fespace Wh(Th, P2);
+real lam = 5.8e6, G = 3.8e6;
+varf vK11(u, v) = int2d(Th, qft=qf2pT)((lam + 2*G)*dx(u)*dx(v) + G*dy(u)*dy(v)) + on(1, 4, u = 0);
+varf vK22(u, v) = int2d(Th, qft=qf2pT)((lam + 2*G)*dy(u)*dy(v) + G*dx(u)*dx(v)) + on(1, u = 0);
+varf vK12(u, v) = int2d(Th, qft=qf2pT)(lam*dy(u)*dx(v) + G*dx(u)*dy(v));
+varf vK21(u, v) = int2d(Th, qft=qf2pT)(lam*dx(u)*dy(v) + G*dy(u)*dx(v));
+matrix K11 = vK11(Wh, Wh), K22 = vK22(Wh, Wh), K12 = vK12(Wh, Wh), K21 = vK21(Wh, Wh);
+matrix K = [[K11, K12], [K21, K22]];
+matrix Kr = K, K0 = K;
+set(K, solver = "UMFPACKNR");
+set(Kr, solver = UMFPACK);
+real[int] b(2*Wh.ndof);
+for (int i = 0; i < b.n; i++) b[i] = (K0(i, i) > 1e20) ? 0. : sin(0.01*i) + 0.3;
+real[int] x = K^-1*b, xr = Kr^-1*b;
+real[int] d = x - xr, res = K0*x;
+res -= b;
+for (int i = 0; i < b.n; i++) if (K0(i, i) > 1e20) res[i] = 0;
+cout.precision(6);
+cout << "check " << d.linfty/xr.linfty << " " << res.l2/b.l2 << endl;
+"""
+
+
+def test_umfpacknr_solver_matches_freefem_umfpack(freefem, tmp_path):
+    """The SSR's linear solver (freefem/plugins/UMFPACKNR.cpp: UMFPACK without iterative
+    refinement) against FreeFEM's built-in UMFPACK (with refinement) on a P2 plane-strain
+    stiffness: same solution to 1e-10 relative (max norm) and residual below 1e-10."""
+    import subprocess
+    edp = tmp_path / "umfpacknr.edp"
+    edp.write_text(UMFPACKNR_CHECK)
+    proc = subprocess.run([freefem, "-nw", "-ne", str(edp)], capture_output=True, text=True, timeout=120)
+    line = next((l for l in proc.stdout.splitlines() if l.startswith("check ")), None)
+    assert proc.returncode == 0 and line is not None, proc.stdout[-2000:]
+    diff, res = map(float, line.split()[1:])
+    print(f"UMFPACKNR vs UMFPACK: max|dx|/max|x| = {diff:.2e}, ||Kx-b||/||b|| = {res:.2e}")
+    assert diff < 1e-10 and res < 1e-10
+
+
 def test_ssr_griffiths_lane_example1(freefem, tmp_path):
     case = REF["griffiths_lane_ex1"]
     s = ssr_case("griffiths_lane_ex1", tmp_path)
@@ -288,7 +328,7 @@ def test_ssr_bit_reproducible_on_the_park_mesh(freefem, tmp_path):
     (results/park/stability/ssr_13886/field.txt, 2026-12-13). Sequential MUMPS gives different
     results intermittently (3 distinct endings in 3 runs of this trial at times, identical runs at
     others: last-bit differences amplified by the plastic iteration), so this can catch it only
-    by chance; UMFPACK gave identical digits in every repeat."""
+    by chance; UMFPACK (built-in and UMFPACKNR) gave identical digits in every repeat."""
     import gzip
     from scripts import mesh as mh
     from scripts import scene as sc
