@@ -43,7 +43,8 @@ if [ -f sph/CMakeLists.txt ]; then
 fi
 # FreeFEM plugins: rebuilt when the source is newer than the library. A plugin that calls UMFPACK
 # (UMFPACKNR) is linked to the library FreeFEM itself uses, found through ldconfig.
-umfpack_so=$(ldconfig -p | awk '/libumfpack\.so\.5 /{print $NF; exit}')
+# (awk reads to the end: an early exit would SIGPIPE ldconfig and fail the pipeline under pipefail)
+umfpack_so=$(ldconfig -p | awk '/libumfpack\.so\.5 / && !f {f = $NF} END {print f}')
 mkdir -p build/freefem
 for src in freefem/plugins/*.cpp; do
   [ -e "$src" ] || continue
