@@ -135,3 +135,82 @@ def test_sph_moves_the_failed_mass_downslope_and_no_faster_than_free_sliding(run
         assert m["status"] == "ok" and m["stop_reason"] != "nan", law
         assert m["removed_particles"] == 0 and m["particles"] == rec["particles"]
         assert 0.0 < m["runout"] <= bound, (law, m["runout"], bound)
+
+
+# ---- interFoam cross-check of the same failed mass (scripts/run_interfoam.py) and the report
+@pytest.fixture(scope="module")
+def foam_runout(runout):
+    from scripts import compare_runout, run_interfoam
+    from scripts import foam_case as fc
+    from tests.conftest import IN_CI, require
+
+    require("interFoam")
+    if not fc.LIBRARY.exists():
+        if IN_CI:
+            pytest.fail(f"{fc.LIBRARY} missing in CI: make setup must build it")
+        pytest.skip("OpenFOAM library not built (make setup)")
+    scene, d, rec, sph = runout
+    # run_interfoam reads scene.json next to runout/, as the workflow writes it
+    (d / "scene.json").write_text(json.dumps(scene))
+    foam = {law: run_interfoam.run(d / "runout" / "transition.json", law, d / "runout" / f"foam_{law}")
+            for law in scene["runout"]["rheologies"]}
+    comparison = compare_runout.compare(d / "runout", d / "report")
+    return scene, d, rec, sph, foam, comparison
+
+
+def test_interfoam_conserves_the_slide_and_moves_it_downslope(foam_runout):
+    """MULES keeps the phase fraction conservative and bounded: the slide's volume must not
+    change by more than 1e-3 (measured: 2.5e-6); the front moves downslope, no faster than a
+    frictionless block on the 2:3 slope."""
+    scene, d, rec, _, foam, _ = foam_runout
+    t = scene["runout"]["end_time"]
+    bound = 0.5 * 9.81 * np.sin(np.arctan2(2.0, 3.0)) * t ** 2
+    failure = json.loads((d / "stability" / "failure.json").read_text())
+    for law, m in foam.items():
+        print(f"interFoam {law}: {m['cells']} cells, {m['steps']} steps, {m['wall_time_s']:.1f} s, "
+              f"volume change {m['volume_change']:.1e}, runout {m['runout']:.3f} m, travel {m['centroid_travel']:.3f} m")
+        assert m["status"] == "ok" and m["t_end"] == pytest.approx(t)
+        assert abs(m["volume_change"]) < 1e-3, law
+        # the initial slide fills the failed polygon (cell centres inside it), within one cell row
+        assert m["volume_initial_m2"] == pytest.approx(failure["area_m2"], rel=0.05)
+        assert m["front_final"] < m["front_initial"]          # this slope faces -x
+        assert 0.0 < m["centroid_travel"] <= bound, (law, m["centroid_travel"], bound)
+
+
+def test_sph_and_interfoam_agree_on_the_same_failed_mass(foam_runout):
+    """Two independent discretisations of the same mass, law and terrain: SPH particles with a
+    Navier-slip wall, interFoam cells on a no-slip staircase bed. Tolerances: kinetic energy per
+    unit mass and centroid travel within 20 % (measured -7.6/-9.0 % and -8.7/-9.5 % for the two
+    laws), the kinetic energy history within 5 % of the SPH peak (RMS; measured 0.9/0.5 %).
+    The front itself is compared only through the report: at 0.4 s the mass has moved a few
+    spacings, and each solver's front is defined to within one spacing."""
+    _, _, _, _, _, comparison = foam_runout
+    assert comparison["status"] == "ok"
+    for law, r in comparison["rheologies"].items():
+        print(law, {k: round(v, 4) for k, v in r.items() if isinstance(v, float)})
+        assert abs(r["final_specific_ke_difference"]) < 0.20, law
+        assert abs(r["centroid_travel_difference"]) < 0.20, law
+        assert r["ke_rms_over_sph_peak"] < 0.05, law
+
+
+def test_runout_cross_check_is_skipped_when_the_scene_did_not_fail(tmp_path):
+    from scripts import compare_runout, run_interfoam
+
+    ro = tmp_path / "runout"
+    ro.mkdir()
+    (ro / "transition.json").write_text(json.dumps({"status": "no_failure",
+                                                    "message": "no failure within the simulated period"}))
+    m = run_interfoam.run(ro / "transition.json", "saturation_power_law", ro / "foam_saturation_power_law")
+    assert m == {"status": "skipped", "reason": "no failure within the simulated period"}
+    assert json.loads((ro / "foam_saturation_power_law" / "metrics.json").read_text()) == m
+    out = compare_runout.compare(ro, tmp_path / "report")
+    assert out["status"] == "skipped" and not (tmp_path / "report" / "runout_comparison.png").exists()
+
+
+def test_interfoam_names_a_rheology_without_a_case_before_running(tmp_path):
+    from scripts import run_interfoam
+
+    (tmp_path / "transition.json").write_text(json.dumps({"status": "ok", "cases": {"bingham_biviscous": "c.json"}}))
+    with pytest.raises(ValueError, match="no case for rheology 'mu_i'"):
+        run_interfoam.run(tmp_path / "transition.json", "mu_i", tmp_path / "foam_mu_i")
+    assert not (tmp_path / "foam_mu_i" / "metrics.json").exists()

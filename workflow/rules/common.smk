@@ -16,6 +16,8 @@ def targets(scene, scenes):
     if stages["infiltration"] and stages["stability"] and stages["runout"]:
         out += [f"results/{scene}/runout/sph_{law}/metrics.json"
                 for law in scenes[scene]["runout"]["rheologies"]]
+        if scenes[scene]["runout"]["interfoam"]:
+            out += [f"results/{scene}/report/runout_comparison.json"]
     out += [f"results/{name}/mesh/summary.json" for name in sorted(scenes)]
     return sorted(set(out))
 

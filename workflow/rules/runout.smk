@@ -26,3 +26,33 @@ rule run_sph:
         "benchmarks/{scene}/run_sph_{rheology}.tsv"
     shell:
         "{PY} -m scripts.run_sph {input} {wildcards.rheology} $(dirname {output}) > {log} 2>&1"
+
+
+rule run_interfoam:
+    """interFoam cross-check for one rheology (skipped, and said so, when the scene did not fail)."""
+    input:
+        "results/{scene}/runout/transition.json",
+    output:
+        "results/{scene}/runout/foam_{rheology}/metrics.json",
+    log:
+        "logs/{scene}/interfoam_{rheology}.log",
+    benchmark:
+        "benchmarks/{scene}/run_interfoam_{rheology}.tsv"
+    shell:
+        "{PY} -m scripts.run_interfoam {input} {wildcards.rheology} $(dirname {output}) > {log} 2>&1"
+
+
+rule compare_runout:
+    """SPH against interFoam for every rheology: runout, kinetic energy, deposit (report)."""
+    input:
+        sph=lambda w: [f"results/{w.scene}/runout/sph_{law}/metrics.json"
+                       for law in SCENES[w.scene]["runout"]["rheologies"]],
+        foam=lambda w: [f"results/{w.scene}/runout/foam_{law}/metrics.json"
+                        for law in SCENES[w.scene]["runout"]["rheologies"]],
+    output:
+        "results/{scene}/report/runout_comparison.json",
+    log:
+        "logs/{scene}/compare_runout.log",
+    shell:
+        "{PY} -m scripts.compare_runout results/{wildcards.scene}/runout"
+        " $(dirname {output}) > {log} 2>&1"

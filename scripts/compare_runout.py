@@ -1,0 +1,151 @@
+"""Report: SPH (the primary propagation model) against interFoam (the mesh-based cross-check).
+
+For every rheology run on the scene (``runout/sph_<law>/`` from scripts/run_sph.py and
+``runout/foam_<law>/`` from scripts/run_interfoam.py), the same failed mass, terrain, bulk
+density and law: runout, final and peak kinetic energy (eq. 18, J per metre of width), the
+kinetic energy per unit mass (the interFoam slide fills the failed polygon; the SPH lattice
+drops the points within dx/2 of the slip surface, ~10 % of the mass), the kinetic energy against
+time (the RMS of the difference on the interFoam write times, over the
+SPH peak), the travel of the mass's centroid (robust where the runout of a thin front is only a few
+spacings), the deposit thickness profile at the end (the RMS of the difference on the SPH's bins,
+over the SPH's largest thickness), and each solver's wall time.
+
+Outputs (``report/``): ``runout_comparison.json`` (one entry per rheology, the relative
+differences interFoam - SPH over SPH) and ``runout_comparison.png`` (kinetic energy against time
+and the final deposits). A scene that did not fail gets ``{"status": "skipped"}``.
+
+Entry: ``python -m scripts.compare_runout RUNOUT_DIR REPORT_DIR``.
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def _series(path: Path) -> dict[str, np.ndarray]:
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return {k: np.atleast_1d(data[k]) for k in data.dtype.names}
+
+
+def sph_centroids(sph_dir: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Centroid of the SPH particles (fluid only) in the first and the last frame."""
+    import meshio
+
+    frames = sorted((sph_dir / "frames").glob("frame_*.vtu"))
+    if not frames:
+        raise FileNotFoundError(f"{sph_dir}/frames: no frame_*.vtu")
+    return tuple(np.asarray(meshio.read(f).points, float)[:, :2].mean(axis=0) for f in (frames[0], frames[-1]))
+
+
+def compare_one(runout: Path, law: str) -> dict:
+    sph_dir, foam_dir = runout / f"sph_{law}", runout / f"foam_{law}"
+    ms = json.loads((sph_dir / "metrics.json").read_text())
+    mf = json.loads((foam_dir / "metrics.json").read_text())
+    ss, sf = _series(sph_dir / "series.csv"), _series(foam_dir / "series.csv")
+    ke_sph_on_foam = np.interp(sf["t"], ss["t"], ss["kinetic_energy"])
+    peak = max(ms["peak_ke"], 1e-30)
+    ke_rms = float(np.sqrt(np.mean((sf["kinetic_energy"] - ke_sph_on_foam) ** 2)) / peak)
+    ds, df = _series(sph_dir / "deposit.csv"), _series(foam_dir / "deposit.csv")
+    th_foam = np.interp(ds["x"], df["x"], df["thickness"], left=0.0, right=0.0)
+    th_max = max(float(np.max(ds["thickness"])), 1e-30)
+    dep_rms = float(np.sqrt(np.mean((th_foam - ds["thickness"]) ** 2)) / th_max)
+
+    rec = json.loads((runout / "transition.json").read_text())
+    m_sph, m_foam = float(rec["mass_kg_per_m"]), float(mf["mass_kg_per_m"])
+    c0, c1 = sph_centroids(sph_dir)
+    sph_travel = float(np.hypot(*(c1 - c0)))
+
+    def rel(a: float, b: float) -> float:
+        return (a - b) / b if b != 0 else float("nan")
+
+    return {
+        "sph": {k: ms[k] for k in ("runout", "front_initial", "front_final", "final_ke", "peak_ke",
+                                   "t_end", "wall_time_s", "particles")},
+        "interfoam": {k: mf[k] for k in ("runout", "front_initial", "front_final", "final_ke",
+                                         "peak_ke", "t_end", "wall_time_s", "cells", "volume_change")},
+        "centroid_travel": {"sph": sph_travel, "interfoam": mf["centroid_travel"]},
+        "centroid_travel_difference": rel(mf["centroid_travel"], sph_travel),
+        "mass_kg_per_m": {"sph": m_sph, "interfoam": m_foam},
+        "final_specific_ke_difference": rel(mf["final_ke"] / m_foam, ms["final_ke"] / m_sph),
+        "runout_difference": rel(mf["runout"], ms["runout"]),
+        "final_ke_difference": rel(mf["final_ke"], ms["final_ke"]),
+        "peak_ke_difference": rel(mf["peak_ke"], ms["peak_ke"]),
+        "ke_rms_over_sph_peak": ke_rms,
+        "deposit_rms_over_sph_max_thickness": dep_rms,
+        "front_note": ("front: SPH = outermost particle +- dx/2; interFoam = outermost cell centre "
+                       "with alpha > 0.5, so both carry an uncertainty of about one spacing"),
+    }
+
+
+def plot(runout: Path, laws: list[str], out: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+    for i, law in enumerate(laws):
+        c = f"C{i}"
+        ss = _series(runout / f"sph_{law}" / "series.csv")
+        sf = _series(runout / f"foam_{law}" / "series.csv")
+        a1.plot(ss["t"], ss["kinetic_energy"], "-", color=c, label=f"SPH, {law}")
+        a1.plot(sf["t"], sf["kinetic_energy"], "o--", color=c, ms=3, label=f"interFoam, {law}")
+        ds = _series(runout / f"sph_{law}" / "deposit.csv")
+        df = _series(runout / f"foam_{law}" / "deposit.csv")
+        a2.plot(ds["x"], ds["thickness"], "-", color=c, label=f"SPH, {law}")
+        a2.plot(df["x"], df["thickness"], "--", color=c, label=f"interFoam, {law}")
+    a1.set_xlabel("t (s)")
+    a1.set_ylabel("kinetic energy (J/m)")
+    a1.legend(fontsize=7)
+    a2.set_xlabel("x (m)")
+    a2.set_ylabel("deposit thickness at the end (m)")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def compare(runout: Path, report: Path) -> dict:
+    runout, report = Path(runout), Path(report)
+    report.mkdir(parents=True, exist_ok=True)
+    rec = json.loads((runout / "transition.json").read_text())
+    if rec["status"] != "ok":
+        out = {"status": "skipped", "reason": rec.get("message", rec["status"])}
+    else:
+        laws = list(rec["cases"])
+        out = {"status": "ok", "rheologies": {law: compare_one(runout, law) for law in laws},
+               "definitions": "differences are (interFoam - SPH) / SPH; RMS differences over the "
+                              "SPH peak kinetic energy and the SPH largest deposit thickness"}
+        plot(runout, laws, report / "runout_comparison.png")
+    (report / "runout_comparison.json").write_text(json.dumps(out, indent=2) + "\n")
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 2:
+        print("usage: python -m scripts.compare_runout RUNOUT_DIR REPORT_DIR", file=sys.stderr)
+        return 2
+    try:
+        out = compare(Path(argv[0]), Path(argv[1]))
+    except (FileNotFoundError, KeyError, ValueError) as exc:
+        print(f"compare_runout: {exc}", file=sys.stderr)
+        return 1
+    if out["status"] != "ok":
+        print(f"compare_runout: skipped ({out['reason']})")
+        return 0
+    for law, r in out["rheologies"].items():
+        print(f"{law}: runout SPH {r['sph']['runout']:.3f} m, interFoam {r['interfoam']['runout']:.3f} m "
+              f"({100 * r['runout_difference']:+.1f} %); final KE SPH {r['sph']['final_ke']:.4g}, "
+              f"interFoam {r['interfoam']['final_ke']:.4g} J/m ({100 * r['final_ke_difference']:+.1f} %; "
+              f"per unit mass {100 * r['final_specific_ke_difference']:+.1f} %); "
+              f"KE(t) RMS {100 * r['ke_rms_over_sph_peak']:.1f} % of the SPH peak; centroid travel SPH "
+              f"{r['centroid_travel']['sph']:.3f} m, interFoam {r['centroid_travel']['interfoam']:.3f} m "
+              f"({100 * r['centroid_travel_difference']:+.1f} %)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
