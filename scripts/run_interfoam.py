@@ -7,9 +7,9 @@ scripts/rheology.py).
 
 Case (copied from openfoam_case/template, entries set with foamDictionary):
 - Mesh: square cells of size h = runout.interfoam_cell_size (default 0: particle_spacing, the SPH
-  spacing), one cell thick
-  (2D), over the section's x_left..x_right and from the terrain's lowest point to H above the
-  highest point of terrain and failed mass, H = 2 x the failed mass's largest thickness above
+  spacing), one cell thick (2D), over the part of the section downslope of the failed mass and
+  H behind it (material does not travel upslope), from the terrain's lowest point there to H
+  above the highest point of terrain and failed mass, H = 2 x the failed mass's largest thickness above
   the terrain + 4 h; the cells whose centre lies below the post-failure terrain (terrain.csv)
   are removed (subsetMesh), so the bed is a staircase of cell faces. Why not a terrain-following
   mesh: on its slanted cells interFoam's gravity/density-jump balance is not exact and the air
@@ -63,9 +63,11 @@ def read_csv(path: Path) -> np.ndarray:
 
 
 def box_mesh(x0: float, x1: float, y0: float, y1: float, h: float) -> tuple[str, int, int]:
-    """blockMeshDict text of the rectangle [x0, x1] x [y0, y1] in square cells of size ~h
-    (one cell thick); the bottom is ``bed``, the top and the two ends ``atmosphere``."""
-    nx, ny = max(int(round((x1 - x0) / h)), 1), max(int(round((y1 - y0) / h)), 1)
+    """blockMeshDict text of the rectangle [x0, x1] x [y0, y1], x1 and y1 raised to whole
+    cells, in square cells of size h (one cell thick; the cell faces lie on x0 + k h, y0 + k h
+    whatever the extent); the bottom is ``bed``, the top and the two ends ``atmosphere``."""
+    nx, ny = max(int(np.ceil((x1 - x0) / h - 1e-9)), 1), max(int(np.ceil((y1 - y0) / h - 1e-9)), 1)
+    x1, y1 = x0 + nx * h, y0 + ny * h
     text = ("FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }\n"
             "// written by scripts/run_interfoam.py; cells below the terrain are removed by subsetMesh\n"
             f"vertices ( ({x0!r} {y0!r} 0) ({x1!r} {y0!r} 0) ({x1!r} {y1!r} 0) ({x0!r} {y1!r} 0)\n"
@@ -121,10 +123,20 @@ def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
     terrain = read_csv(rdir / spec["walls"]["terrain"])
     parts = read_csv(rdir / spec["particles"])
     poly = np.asarray(failure["failed_polygon"], float)
+    if np.any(np.diff(terrain[:, 0]) <= 0):
+        i = int(np.flatnonzero(np.diff(terrain[:, 0]) <= 0)[0])
+        raise ValueError(f"{rdir / spec['walls']['terrain']}: x does not increase at row {i + 2} "
+                         f"(x = {terrain[i + 1, 0]:.6g} after {terrain[i, 0]:.6g}); the interFoam "
+                         "mesh needs the terrain as a graph y(x)")
     h = float(scene["runout"].get("interfoam_cell_size") or spec["dx"])
     H = 2.0 * mass_thickness(poly, terrain) + 4.0 * h
     sec = scene["section"]
-    x0, x1 = float(sec["x_left"]), float(sec["x_right"])
+    # the mesh covers the section downslope of the mass, and H behind its upper end (material
+    # does not travel upslope): x_left .. max x + H for a mass moving towards -x
+    if spec["output"]["front_direction"] == "-x":
+        x0, x1 = float(sec["x_left"]), min(float(sec["x_right"]), float(poly[:, 0].max()) + H)
+    else:
+        x0, x1 = max(float(sec["x_left"]), float(poly[:, 0].min()) - H), float(sec["x_right"])
     dens = spec["density"]
     rho_b = (1 - dens["porosity"]) * dens["rho_p"] + dens["porosity"] * parts[:, 2] * RHO_WATER
     rho = float(np.mean(rho_b))
@@ -137,8 +149,10 @@ def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
                                          "slide/slidechainRheologyCoeffs/law": rheology, **coeffs},
     }
     case = fc.prepare(outdir / "case", settings)
-    y0 = float(terrain[:, 1].min())
-    y1 = float(max(terrain[:, 1].max(), poly[:, 1].max())) + H
+    tx = np.linspace(x0, x1, 400)
+    ty = np.interp(tx, terrain[:, 0], terrain[:, 1])
+    y0 = float(ty.min())
+    y1 = float(max(ty.max(), poly[:, 1].max())) + H
     mesh_text, nx, ny = box_mesh(x0, x1, y0, y1, h)
     (case / "system" / "blockMeshDict").write_text(mesh_text)
     fc.run_tool(case, "blockMesh")

@@ -73,6 +73,13 @@ def lattice(poly: np.ndarray, slip: np.ndarray, dx: float) -> tuple[np.ndarray, 
     return pts[keep], float(keep.mean()) if len(keep) else 0.0
 
 
+def fold_back(line: np.ndarray) -> float:
+    """How far a polyline walked with increasing x turns back: the largest drop of x below the
+    largest x reached before it (m); 0 for a graph y(x)."""
+    x = line[:, 0] if line[0, 0] <= line[-1, 0] else line[::-1, 0]
+    return float(np.max(np.maximum.accumulate(x) - x))
+
+
 def post_failure_terrain(surface: np.ndarray, slip: np.ndarray) -> np.ndarray:
     """Ground surface with the failed mass removed, left to right (material on the left of
     travel for a surface walked with increasing x, as the SPH walls expect)."""
@@ -126,6 +133,14 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
     dx = ro["particle_spacing"]
     poly = np.asarray(failure["failed_polygon"], float)
     slip = np.asarray(failure["slip_polyline"], float)
+    fold = fold_back(slip)
+    if fold > dx:
+        raise ValueError(
+            f"the slip polyline of {stability / 'failure.json'} folds back by {fold:.3f} m in x "
+            f"(more than runout.particle_spacing = {dx} m): the failed polygon is a lens whose top "
+            "is not the ground surface (the moving zone's half-maximum line passes under soil that "
+            "moves less), so the post-failure terrain would overhang; propagation needs a slip "
+            "surface that is a graph y(x) between its exits (docs/stability.md, failure surface)")
     pts, kept = lattice(poly, slip, dx)
     if len(pts) < 10:
         raise ValueError(f"the failed mass holds {len(pts)} particles at runout.particle_spacing "

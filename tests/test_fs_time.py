@@ -180,8 +180,8 @@ def test_interfoam_conserves_the_slide_and_moves_it_downslope(foam_runout):
 def test_sph_and_interfoam_agree_on_the_same_failed_mass(foam_runout):
     """Two independent discretisations of the same mass, law and terrain: SPH particles with a
     Navier-slip wall, interFoam cells on a no-slip staircase bed. Tolerances: kinetic energy per
-    unit mass and centroid travel within 20 % (measured -7.6/-9.0 % and -8.7/-9.5 % for the two
-    laws), the kinetic energy history within 5 % of the SPH peak (RMS; measured 0.9/0.5 %).
+    unit mass and centroid travel within 20 % (measured -7.8/-9.2 % and -8.8/-9.5 % for the two
+    laws), the kinetic energy history within 5 % of the SPH peak (RMS; measured 0.8/0.5 %).
     The front itself is compared only through the report: at 0.4 s the mass has moved a few
     spacings, and each solver's front is defined to within one spacing."""
     _, _, _, _, _, comparison = foam_runout
@@ -214,3 +214,22 @@ def test_interfoam_names_a_rheology_without_a_case_before_running(tmp_path):
     with pytest.raises(ValueError, match="no case for rheology 'mu_i'"):
         run_interfoam.run(tmp_path / "transition.json", "mu_i", tmp_path / "foam_mu_i")
     assert not (tmp_path / "foam_mu_i" / "metrics.json").exists()
+
+
+def test_transition_refuses_a_slip_surface_that_folds_back(tmp_path):
+    """A failed polygon whose top is not the ground surface (a lens under soil that moves less,
+    as found on a steep toe under a storm) would give an overhanging post-failure terrain: the
+    transition must stop with the measured fold, before any particle or case is written."""
+    from scripts import transition
+
+    assert transition.fold_back(np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 1.0]])) == 0.0
+    lens = np.array([[3.5, 2.39], [4.44, 2.49], [4.4, 2.2], [3.1, 2.1]])   # upper exit -> back to the toe
+    assert transition.fold_back(lens) == pytest.approx(4.44 - 3.5)
+    scene = sc.load_scene(DATA / "wet_slope.yaml")
+    st = tmp_path / "stability"
+    st.mkdir()
+    (st / "failure.json").write_text(json.dumps({"status": "failed", "slip_polyline": lens.tolist(),
+                                                 "failed_polygon": lens.tolist()}))
+    with pytest.raises(ValueError, match="folds back by 0.940 m"):
+        transition.build(scene, st, tmp_path / "runout")
+    assert not (tmp_path / "runout" / "transition.json").exists()
