@@ -8,7 +8,8 @@ drops the points within dx/2 of the slip surface, ~10 % of the mass), the kineti
 time (the RMS of the difference on the interFoam write times, over the
 SPH peak), the travel of the mass's centroid (robust where the runout of a thin front is only a few
 spacings), the deposit thickness profile at the end (the RMS of the difference on the SPH's bins,
-over the SPH's largest thickness), and each solver's wall time.
+over the SPH's largest thickness), and each solver's wall time; a warning when more than 1 % of either mass left its domain (then
+the figures compare what stayed).
 
 Outputs (``report/``): ``runout_comparison.json`` (one entry per rheology, the relative
 differences interFoam - SPH over SPH) and ``runout_comparison.png`` (kinetic energy against time
@@ -23,6 +24,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
+
+LEFT_WARNING = 0.01   # fraction of the mass leaving the domain above which the report warns
 
 
 def _series(path: Path) -> dict[str, np.ndarray]:
@@ -61,7 +64,14 @@ def compare_one(runout: Path, law: str) -> dict:
     def rel(a: float, b: float) -> float:
         return (a - b) / b if b != 0 else float("nan")
 
+    left_sph = ms.get("removed_particles", 0) / max(ms["particles"], 1)
+    left_foam = mf.get("volume_out_m2", 0.0) / mf["volume_initial_m2"]
+    warning = (f"{100 * left_sph:.0f} % of the SPH particles and {100 * left_foam:.0f} % of the "
+               "interFoam slide left the domain (SPH: the widened section; interFoam: the section's "
+               "ends): runout and energy compare what stayed; extend the section beyond the runout"
+               if max(left_sph, left_foam) > LEFT_WARNING else None)
     return {
+        "warning": warning,
         "sph": {k: ms[k] for k in ("runout", "front_initial", "front_final", "final_ke", "peak_ke",
                                    "t_end", "wall_time_s", "particles")},
         "interfoam": {k: mf[k] for k in ("runout", "front_initial", "front_final", "final_ke",
@@ -69,6 +79,7 @@ def compare_one(runout: Path, law: str) -> dict:
         "centroid_travel": {"sph": sph_travel, "interfoam": mf["centroid_travel"]},
         "centroid_travel_difference": rel(mf["centroid_travel"], sph_travel),
         "mass_kg_per_m": {"sph": m_sph, "interfoam": m_foam},
+        "fraction_left_the_domain": {"sph": left_sph, "interfoam": left_foam},
         "final_specific_ke_difference": rel(mf["final_ke"] / m_foam, ms["final_ke"] / m_sph),
         "runout_difference": rel(mf["runout"], ms["runout"]),
         "final_ke_difference": rel(mf["final_ke"], ms["final_ke"]),
@@ -143,7 +154,8 @@ def main(argv: list[str] | None = None) -> int:
               f"per unit mass {100 * r['final_specific_ke_difference']:+.1f} %); "
               f"KE(t) RMS {100 * r['ke_rms_over_sph_peak']:.1f} % of the SPH peak; centroid travel SPH "
               f"{r['centroid_travel']['sph']:.3f} m, interFoam {r['centroid_travel']['interfoam']:.3f} m "
-              f"({100 * r['centroid_travel_difference']:+.1f} %)")
+              f"({100 * r['centroid_travel_difference']:+.1f} %)"
+              + (f"\n  WARNING: {r['warning']}" if r["warning"] else ""))
     return 0
 
 

@@ -31,10 +31,11 @@ Outputs (``runout/foam_<rheology>/``): the case (``case/``, logs ``case/log.*``)
 centroid of the slide),
 ``deposit.csv`` (x, thickness = sum of alpha V per x bin / bin width at the end), and
 ``metrics.json`` with the SPH's keys where they mean the same (t_end, front_initial, front_final,
-runout, final_ke, peak_ke, wall_time_s) plus cells, steps, volume_initial/final and their
-relative change. A scene that did not fail gets ``{"status": "skipped"}``. A tool failure or a
-NaN (FoamError), or a slide volume changing by more than VOLUME_TOLERANCE, exits 1 and writes
-no metrics.json.
+runout, final_ke, peak_ke, wall_time_s) plus cells, steps, volume_initial/final, volume_out (left
+through the top or the open ends of the mesh: the template's ``outflow`` function object) and
+volume_change = (final + out - initial) / initial, the mass-balance error. A scene that did
+not fail gets ``{"status": "skipped"}``. A tool failure or a NaN (FoamError), or a mass-balance error above VOLUME_TOLERANCE, exits 1 and writes no
+metrics.json.
 
 Entry: ``python -m scripts.run_interfoam TRANSITION_JSON RHEOLOGY OUTDIR``.
 """
@@ -55,7 +56,7 @@ from scripts.toolenv import apply_env
 from scripts.transition import RHO_WATER, inside_polygon
 
 WRITES = 20               # field writes over the run
-VOLUME_TOLERANCE = 1e-2   # relative change of the slide volume that counts as a mass-balance breach
+VOLUME_TOLERANCE = 1e-2   # mass-balance error (final + out - initial) / initial that counts as a breach
 
 
 def read_csv(path: Path) -> np.ndarray:
@@ -112,6 +113,16 @@ def mass_thickness(poly: np.ndarray, terrain: np.ndarray) -> float:
         ok = (t >= 0) & (t <= 1)
         top[ok] = np.maximum(top[ok], ya + t[ok] * (yb - ya))
     return float(np.max(top - np.interp(xs, terrain[:, 0], terrain[:, 1])))
+
+
+def outflow(case: Path) -> float:
+    """Slide volume that left through the atmosphere patch (m3 for the one-cell-deep mesh): the
+    time integral of the template's ``outflow`` function object (sum of alphaPhi0.slide over
+    the patch, every time step)."""
+    dat = case / "postProcessing" / "outflow" / "0" / "surfaceFieldValue.dat"
+    data = np.loadtxt(dat, comments="#", ndmin=2)
+    t, q = data[:, 0], data[:, 1]
+    return float(np.sum(q * np.diff(np.concatenate([[0.0], t]))))
 
 
 def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
@@ -217,10 +228,12 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
                      "centroid_x": float(np.sum(av * C[:, 0]) / np.sum(av)),
                      "centroid_y": float(np.sum(av * C[:, 1]) / np.sum(av))})
     vol0, vol1 = rows[0]["volume_m2"], rows[-1]["volume_m2"]
-    dvol = (vol1 - vol0) / vol0
+    vol_out = outflow(case) / depth          # left through the top or the open ends (m2)
+    dvol = (vol1 + vol_out - vol0) / vol0
     if not abs(dvol) <= VOLUME_TOLERANCE:
-        raise fc.FoamError(f"slide volume changed by {100 * dvol:.2f} % (from {vol0:.6g} to {vol1:.6g} "
-                           f"m2), more than {100 * VOLUME_TOLERANCE:g} %: mass balance breached")
+        raise fc.FoamError(f"slide volume balance off by {100 * dvol:.2f} % (initial {vol0:.6g}, final "
+                           f"{vol1:.6g}, out {vol_out:.6g} m2), more than {100 * VOLUME_TOLERANCE:g} %: "
+                           "mass balance breached")
     with open(outdir / "series.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=["t", "kinetic_energy", "front", "volume_m2", "centroid_x", "centroid_y"])
         w.writeheader()
@@ -245,7 +258,7 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
          "front_final": rows[-1]["front"], "runout": abs(rows[-1]["front"] - rows[0]["front"]),
          "final_ke": ke[-1], "peak_ke": max(ke), "wall_time_s": wall,
          "setup_wall_s": t1 - t0, "steps": steps, "volume_initial_m2": vol0, "volume_final_m2": vol1,
-         "volume_change": dvol, **info}
+         "volume_out_m2": vol_out, "volume_change": dvol, **info}
     (outdir / "metrics.json").write_text(json.dumps(m, indent=2) + "\n")
     return m
 

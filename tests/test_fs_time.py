@@ -159,8 +159,8 @@ def foam_runout(runout):
 
 
 def test_interfoam_conserves_the_slide_and_moves_it_downslope(foam_runout):
-    """MULES keeps the phase fraction conservative and bounded: the slide's volume must not
-    change by more than 1e-3 (measured: 2.5e-6); the front moves downslope, no faster than a
+    """MULES keeps the phase fraction conservative and bounded: the slide's volume balance
+    (final + outflow - initial) must close to 1e-3 (measured: 2.5e-6); the front moves downslope, no faster than a
     frictionless block on the 2:3 slope."""
     scene, d, rec, _, foam, _ = foam_runout
     t = scene["runout"]["end_time"]
@@ -191,6 +191,9 @@ def test_sph_and_interfoam_agree_on_the_same_failed_mass(foam_runout):
         assert abs(r["final_specific_ke_difference"]) < 0.20, law
         assert abs(r["centroid_travel_difference"]) < 0.20, law
         assert r["ke_rms_over_sph_peak"] < 0.05, law
+        # all of both masses stayed on the section during the 0.4 s: nothing to warn about
+        assert r["warning"] is None and r["fraction_left_the_domain"]["sph"] == 0.0
+        assert abs(r["fraction_left_the_domain"]["interfoam"]) < 1e-9
 
 
 def test_runout_cross_check_is_skipped_when_the_scene_did_not_fail(tmp_path):
