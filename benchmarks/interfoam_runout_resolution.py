@@ -1,0 +1,72 @@
+"""interFoam cross-check: cell size against wall time and against the SPH run of the same mass.
+
+Not a test (no assertion on time). Runs scripts/run_interfoam.py on the wet test slope's failed
+mass (results/wet_slope/runout, from `snakemake -j2 --configfile tests/data/wet_slope.yaml`) at
+several cell sizes (runout.interfoam_cell_size through a copy of the scene), and records cells,
+steps, wall time, the volume balance and the differences to the SPH run (0.05 m particles) that
+compare_runout reports: kinetic energy per unit mass at the end, centroid travel, KE(t) RMS.
+Writes benchmarks/results/interfoam_runout_resolution.{csv,json}.
+
+Usage: python benchmarks/interfoam_runout_resolution.py [h ...]   (default h: 0.1 0.05 0.025)
+"""
+from __future__ import annotations
+
+import csv
+import json
+import platform
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from scripts import compare_runout, run_interfoam  # noqa: E402
+from scripts.toolenv import apply_env  # noqa: E402
+
+SRC = ROOT / "results" / "wet_slope"
+OUT = ROOT / "benchmarks" / "results"
+LAW = "saturation_power_law"
+
+
+def main(argv: list[str]) -> int:
+    sizes = [float(a) for a in argv] or [0.1, 0.05, 0.025]
+    if not (SRC / "runout" / "transition.json").exists():
+        print(f"error: {SRC}/runout missing; run `snakemake -j2 --configfile tests/data/wet_slope.yaml`")
+        return 1
+    apply_env()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for h in sizes:
+            d = Path(tmp) / f"h{h}"
+            shutil.copytree(SRC / "stability", d / "stability")
+            shutil.copytree(SRC / "runout", d / "runout", ignore=shutil.ignore_patterns("foam_*"))
+            scene = json.loads((SRC / "scene.json").read_text())
+            scene["runout"]["interfoam_cell_size"] = h
+            (d / "scene.json").write_text(json.dumps(scene))
+            m = run_interfoam.run(d / "runout" / "transition.json", LAW, d / "runout" / f"foam_{LAW}")
+            r = compare_runout.compare_one(d / "runout", LAW)
+            row = {"cell_size_m": h, "cells": m["cells"], "steps": m["steps"],
+                   "wall_time_s": round(m["wall_time_s"], 2), "volume_change": m["volume_change"],
+                   "final_specific_ke_difference": r["final_specific_ke_difference"],
+                   "centroid_travel_difference": r["centroid_travel_difference"],
+                   "ke_rms_over_sph_peak": r["ke_rms_over_sph_peak"],
+                   "centroid_travel_m": m["centroid_travel"], "final_ke": m["final_ke"]}
+            rows.append(row)
+            print(f"h = {h:.3f} m: {m['cells']} cells, {m['steps']} steps, {m['wall_time_s']:.1f} s; "
+                  f"vs SPH: specific KE {100 * row['final_specific_ke_difference']:+.1f} %, centroid travel "
+                  f"{100 * row['centroid_travel_difference']:+.1f} %, KE(t) RMS {100 * row['ke_rms_over_sph_peak']:.1f} %")
+    OUT.mkdir(parents=True, exist_ok=True)
+    with open(OUT / "interfoam_runout_resolution.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    (OUT / "interfoam_runout_resolution.json").write_text(json.dumps(
+        {"case": "tests/data/wet_slope.yaml failed mass, 0.4 s", "rheology": LAW,
+         "sph_particle_spacing_m": 0.05, "machine": platform.node(), "rows": rows}, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
