@@ -46,7 +46,8 @@ def main(argv: list[str]) -> int:
             scene["runout"]["interfoam_cell_size"] = h
             (d / "scene.json").write_text(json.dumps(scene))
             m = run_interfoam.run(d / "runout" / "transition.json", LAW, d / "runout" / f"foam_{LAW}")
-            r = compare_runout.compare_one(d / "runout", LAW)
+            rec = json.loads((d / "runout" / "transition.json").read_text())
+            r = compare_runout.compare_one(d / "runout", LAW, float(rec["mass_kg_per_m"]))
             row = {"cell_size_m": h, "cells": m["cells"], "steps": m["steps"],
                    "wall_time_s": round(m["wall_time_s"], 2), "volume_change": m["volume_change"],
                    "final_specific_ke_difference": r["final_specific_ke_difference"],

@@ -43,7 +43,8 @@ def sph_centroids(sph_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     return tuple(np.asarray(meshio.read(f).points, float)[:, :2].mean(axis=0) for f in (frames[0], frames[-1]))
 
 
-def compare_one(runout: Path, law: str) -> dict:
+def compare_one(runout: Path, law: str, m_sph: float) -> dict:
+    """One rheology; ``m_sph`` = the SPH mass (transition.json mass_kg_per_m, kg per metre)."""
     sph_dir, foam_dir = runout / f"sph_{law}", runout / f"foam_{law}"
     ms = json.loads((sph_dir / "metrics.json").read_text())
     mf = json.loads((foam_dir / "metrics.json").read_text())
@@ -56,8 +57,7 @@ def compare_one(runout: Path, law: str) -> dict:
     th_max = max(float(np.max(ds["thickness"])), 1e-30)
     dep_rms = float(np.sqrt(np.mean((th_foam - ds["thickness"]) ** 2)) / th_max)
 
-    rec = json.loads((runout / "transition.json").read_text())
-    m_sph, m_foam = float(rec["mass_kg_per_m"]), float(mf["mass_kg_per_m"])
+    m_foam = float(mf["mass_kg_per_m"])
     c0, c1 = sph_centroids(sph_dir)
     sph_travel = float(np.hypot(*(c1 - c0)))
 
@@ -126,7 +126,8 @@ def compare(runout: Path, report: Path) -> dict:
         out = {"status": "skipped", "reason": rec.get("message", rec["status"])}
     else:
         laws = list(rec["cases"])
-        out = {"status": "ok", "rheologies": {law: compare_one(runout, law) for law in laws},
+        out = {"status": "ok", "rheologies": {law: compare_one(runout, law, float(rec["mass_kg_per_m"]))
+                                                  for law in laws},
                "definitions": "differences are (interFoam - SPH) / SPH; RMS differences over the "
                               "SPH peak kinetic energy and the SPH largest deposit thickness"}
         plot(runout, laws, report / "runout_comparison.png")

@@ -63,7 +63,7 @@ def read_csv(path: Path) -> np.ndarray:
     return np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
 
 
-def box_mesh(x0: float, x1: float, y0: float, y1: float, h: float) -> tuple[str, int, int]:
+def box_mesh(x0: float, x1: float, y0: float, y1: float, h: float) -> str:
     """blockMeshDict text of the rectangle [x0, x1] x [y0, y1], x1 and y1 raised to whole
     cells, in square cells of size h (one cell thick; the cell faces lie on x0 + k h, y0 + k h
     whatever the extent); the bottom is ``bed``, the top and the two ends ``atmosphere``."""
@@ -79,7 +79,7 @@ def box_mesh(x0: float, x1: float, y0: float, y1: float, h: float) -> tuple[str,
             "    atmosphere { type patch; faces ((3 7 6 2) (0 4 7 3) (1 2 6 5)); }\n"
             "    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }\n"
             ");\n")
-    return text, nx, ny
+    return text
 
 
 def write_cell_set(case: Path, name: str, cells: np.ndarray) -> None:
@@ -164,8 +164,7 @@ def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
     ty = np.interp(tx, terrain[:, 0], terrain[:, 1])
     y0 = float(ty.min())
     y1 = float(max(ty.max(), poly[:, 1].max())) + H
-    mesh_text, nx, ny = box_mesh(x0, x1, y0, y1, h)
-    (case / "system" / "blockMeshDict").write_text(mesh_text)
+    (case / "system" / "blockMeshDict").write_text(box_mesh(x0, x1, y0, y1, h))
     fc.run_tool(case, "blockMesh")
     fc.run_tool(case, "postProcess", "-func", "writeCellCentres", "-time", "0")
     c0 = foam_io.read_internal_field(case / "0" / "C")
@@ -186,7 +185,7 @@ def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
     write_internal(case / "0" / "alpha.slide", alpha)
     write_internal(case / "0" / "S", S)
     info = {"cells": ncells, "air_above_m": H, "cell_size_m": h, "rho_slide": rho,
-            "front_direction": spec["output"]["front_direction"], "end_time": end}
+            "front_direction": spec["output"]["front_direction"]}
     return case, info
 
 
@@ -238,7 +237,6 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
         w = csv.DictWriter(fh, fieldnames=["t", "kinetic_energy", "front", "volume_m2", "centroid_x", "centroid_y"])
         w.writeheader()
         w.writerows(rows)
-    a = foam_io.read_internal_field(case / fc.time_dirs(case)[-1] / "alpha.slide", len(V))
     edges = np.arange(C[:, 0].min() - 0.5 * depth, C[:, 0].max() + depth, depth)
     k = np.clip(np.digitize(C[:, 0], edges) - 1, 0, len(edges) - 2)
     thick = np.bincount(k, weights=a * V / depth, minlength=len(edges) - 1) / depth
