@@ -263,6 +263,10 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
             "density": {"model": "bulk_eq16", "rho_p": grain["particle_density"] * scale,
                         "rho_water": RHO_WATER * scale, "porosity": grain["porosity"]},
             "stop": {"ke_fraction": STOP_KE_FRACTION, "hold_time": STOP_HOLD_TIME, "min_time": 0.0},
+            # the failed mass is a remoulded, cohesionless soil: it carries no tension. Without the
+            # cut-off the stretching sheet builds -0.1 to -1 MPa of acoustic tension (Ruedlingen,
+            # 2026-12-16), which pulls particles into the bed and, with the wall guard, blew up.
+            "tension_cutoff": True,
             "walls": {"boundary": "navier_slip", "slip_length": ro["slip_length"],
                       "terrain": "terrain.csv"},
             "output": {"front_direction": downslope, "frame_interval": frame_interval(ro)},

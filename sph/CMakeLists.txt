@@ -17,6 +17,7 @@ add_library(slidechain_sph
   src/neighbours.cpp
   src/case.cpp
   src/solver.cpp
+  src/wall_guard.cpp
   src/output.cpp)
 target_include_directories(slidechain_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slidechain_sph PUBLIC OpenMP::OpenMP_CXX)
@@ -32,7 +33,7 @@ if(SLIDECHAIN_SPH_TESTS)
   include(GoogleTest)
   add_library(sph_test_cases STATIC tests/cases.cpp)
   target_link_libraries(sph_test_cases PUBLIC slidechain_sph)
-  foreach(t kernel neighbours rheology hydrostatic poiseuille dambreak determinism case_errors)
+  foreach(t kernel neighbours rheology hydrostatic poiseuille dambreak determinism case_errors wall_guard)
     add_executable(test_${t} tests/test_${t}.cpp)
     target_link_libraries(test_${t} PRIVATE sph_test_cases GTest::gtest GTest::gtest_main)
     gtest_discover_tests(test_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE" DISCOVERY_TIMEOUT 30)

@@ -149,6 +149,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
   c.sound_speed = r.num("sound_speed", 0, 0, inf);
   c.eos_gamma = r.num("eos_gamma", 7, 1, 7);
   c.delta = r.num("delta", 0.1, 0, 1);
+  c.tension_cutoff = r.boolean("tension_cutoff", false);
   c.artificial_viscosity = r.num("artificial_viscosity", 0.0, 0, 10);
   c.cfl = r.num("cfl", 0.25, 0, 1, false, true);
   c.force_factor = r.num("force_factor", 0.25, 0, 1, false, true);
@@ -216,6 +217,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     c.wall_bc = bc == "no_slip" ? WallBC::NoSlip : bc == "free_slip" ? WallBC::FreeSlip : WallBC::NavierSlip;
     c.slip_length = w.num("slip_length", 0, 0, inf);
     c.wall_layers = static_cast<int>(w.num("layers", 0, 0, 20));
+    c.wall_clearance = w.num("clearance", 0.25, 0, 0.5);
     if (w.has("terrain")) {
       const Json& t = w.get("terrain");
       std::vector<std::string> files;

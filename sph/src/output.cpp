@@ -88,6 +88,7 @@ void write_metrics(const std::string& path, const Solver& s, const RunSummary& r
     << "  \"particles\": " << s.fluid().size() << ",\n"
     << "  \"wall_particles\": " << s.walls().size() << ",\n"
     << "  \"removed_particles\": " << s.removed() << ",\n"
+    << "  \"wall_corrections\": " << s.wall_corrections() << ",\n"
     << "  \"threads\": " << omp_get_max_threads() << ",\n"
     << "  \"particle_steps_per_s\": " << pss << ",\n"
     << "  \"t_end\": " << r.t_end << ",\n"

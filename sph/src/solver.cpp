@@ -152,6 +152,8 @@ Solver::Solver(const Case& c, const InputParticles& in)
   // half-size cells (5 x 5 block) of the Verlet radius R + skin
   grid_ = Grid::make(dom[0], dom[1], dom[2], dom[3], R_ + skin_, c_.periodic_x, 2);
   wall_cells_.build(grid_, w_.x.data(), w_.y.data(), nw);
+  if (c_.wall_clearance > 0 && !c_.polylines.empty() && !c_.periodic_x)
+    guard_.build(c_.polylines, R_, dom[0], dom[1], dom[2], dom[3]);
   // store walls in cell order for locality
   {
     const std::vector<int32_t> order = wall_cells_.order();
@@ -566,13 +568,16 @@ void Solver::continuity_and_shear() {
 void Solver::update_state(double dt) {
   const size_t n = f_.size();
   const double gam = c_.eos_gamma, c02 = c0_ * c0_;
+  const bool cut = c_.tension_cutoff;
   const RheologyParams& rp = c_.rheology;
   pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
     for (size_t i = b_; i < e_; ++i) {
       if (dt > 0) f_.rho[i] += dt * f_.drho[i];
       const double B = c02 * f_.rho0[i] / gam;
       const double ratio = f_.rho[i] / f_.rho0[i];
-      f_.p[i] = gam == 7.0 ? B * (std::pow(ratio * ratio * ratio, 2) * ratio - 1.0) : B * (std::pow(ratio, gam) - 1.0);
+      double p = gam == 7.0 ? B * (std::pow(ratio * ratio * ratio, 2) * ratio - 1.0) : B * (std::pow(ratio, gam) - 1.0);
+      if (cut && p < 0.0) p = 0.0;
+      f_.p[i] = p;
       f_.mu[i] = apparent_viscosity(rp, f_.gd[i], f_.p[i], f_.S[i]);
       const double irho = 1.0 / f_.rho[i];
       f_.V[i] = f_.m[i] * irho;
@@ -585,6 +590,7 @@ void Solver::update_state(double dt) {
 void Solver::wall_pressure() {
   const size_t na = active_walls_.size();
   const double gx = c_.gx, gy = c_.gy, gam = c_.eos_gamma, c02 = c0_ * c0_;
+  const bool cut = c_.tension_cutoff;
   pool_->run(na, kChunk, [&](size_t b_, size_t e_, size_t, int) {
     for (size_t a = b_; a < e_; ++a) {
       const int w = active_walls_[a];
@@ -598,7 +604,8 @@ void Solver::wall_pressure() {
         sr0 += W * f_.rho0[q.j];
       }
       if (sw > 0) {
-        const double pw = (sp + sr) / sw, r0 = sr0 / sw, B = c02 * r0 / gam;
+        const double pw = cut ? std::max((sp + sr) / sw, 0.0) : (sp + sr) / sw;
+        const double r0 = sr0 / sw, B = c02 * r0 / gam;
         w_.p[w] = pw;
         w_.rho[w] = r0 * std::pow(std::max(1.0 + pw / B, 1e-3), 1.0 / gam);
         w_.pr[w] = pw / w_.rho[w];
@@ -850,6 +857,14 @@ void Solver::step() {
     initialised_ = true;
   }
   double dt = choose_dt();
+  // a time step a million times below the acoustic one means velocities or accelerations that
+  // are finite but meaningless (a run that has blown up): fail loudly instead of crawling
+  if (!(dt > 1e-6 * c_.cfl * kernel_.h / c0_)) {
+    std::ostringstream os;
+    os << "time step collapsed to " << dt << " s at step " << steps_ << ", t = " << t_
+       << " s (acoustic step " << c_.cfl * kernel_.h / c0_ << " s): the run has blown up";
+    throw NumericalError(os.str());
+  }
   const double left = c_.end_time - t_;
   if (left > 0 && dt > left) dt = left;
   if (left > 0 && dt > 0.5 * left && dt < left) dt = 0.5 * left;  // avoid a tiny last step
@@ -869,6 +884,17 @@ void Solver::step() {
       }
     }
   });
+  if (!guard_.empty()) {
+    const double clear = c_.wall_clearance * dx_;
+    const size_t nch = WorkPool::chunks(n0, kStream);
+    std::vector<long> moved(nch, 0);
+    pool_->run(n0, kStream, [&](size_t b_, size_t e_, size_t ch, int) {
+      long k = 0;
+      for (size_t i = b_; i < e_; ++i) k += guard_.correct(f_.x[i], f_.y[i], f_.u[i], f_.v[i], clear);
+      moved[ch] = k;
+    });
+    for (long k : moved) wall_corrections_ += k;
+  }
   check_finite();
   remove_escaped();
   build_neighbours();

@@ -34,6 +34,7 @@ struct Case {
   double sound_speed = 0.0;  // c0 (m/s); 0: 10 sqrt(2 |g| H) with H the initial fluid height
   double eos_gamma = 7.0;
   double delta = 0.1;        // delta-SPH density diffusion coefficient
+  bool tension_cutoff = false;  // true: p = max(p_EOS, 0) for fluid and walls (a cohesionless mass)
   double artificial_viscosity = 0.0;  // Monaghan alpha (0: off), fluid-fluid pairs
   double cfl = 0.25, force_factor = 0.25, viscous_factor = 0.125;
   ViscousSolver viscous_solver = ViscousSolver::Implicit;
@@ -50,6 +51,7 @@ struct Case {
   double slip_length = 0.0;   // Navier slip length l_s (m)
   std::vector<Polyline> polylines;
   int wall_layers = 0;        // 0: ceil(2 h / dx)
+  double wall_clearance = 0.25;  // non-penetration guard of polyline walls, in dx (0: off)
   // domain
   bool periodic_x = false;
   double periodic_x0 = 0.0, periodic_x1 = 0.0;

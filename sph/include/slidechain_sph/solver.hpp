@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "slidechain_sph/case.hpp"
+#include "slidechain_sph/wall_guard.hpp"
 #include "slidechain_sph/kernel.hpp"
 #include "slidechain_sph/neighbours.hpp"
 #include "slidechain_sph/pool.hpp"
@@ -126,6 +127,8 @@ class Solver {
   std::vector<double> kff_, kfw_;  // implicit viscous pair coefficients
   double t_ = 0, dt_ = 0;
   long steps_ = 0, removed_ = 0;
+  WallGuard guard_;           // non-penetration of the polyline walls
+  long wall_corrections_ = 0; // particles it moved back in front of the wall, all steps
   long cg_iters_total_ = 0;
   bool initialised_ = false;
   std::vector<double> tmp_;
@@ -137,6 +140,7 @@ class Solver {
 
  public:
   long removed() const { return removed_; }
+  long wall_corrections() const { return wall_corrections_; }
 };
 
 // Deterministic sum independent of the thread count: fixed blocks summed in order.
