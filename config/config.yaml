@@ -36,14 +36,9 @@ scene:
     the upper third and 7 mm/h below, bedrock exfiltration under the upper third; observed
     failure after 15 h, ~17 m long, >1 m deep, ~130 m3.
 
-# CHOICE (known limit, 2026-12-16): the runout stage is off for this scene. The SPH run of its
-# 27 m2 failed mass is not yet trustworthy: without a tension cut-off the stretching tail builds
-# -0.3 to -10 MPa and the run blows up at t = 3 s; with one (tried, not shipped) it stays finite
-# but particles pass through the bed at the slope-bench corner and a thin sheet shoots 130 m
-# along the bench; interFoam at 0.5 m cells was held at maxDeltaT 1e-3 s. The chain stops at the
-# failure time, slip surface and failed mass (results/ruedlingen/stability/failure.json and the
-# report); the whole chain to a deposit runs on the wet test slope (tests/data/wet_slope.yaml).
-stages: {infiltration: true, stability: true, runout: false}
+# The whole chain: rain -> F_S(t) -> failure and failed mass -> transition -> SPH per rheology
+# -> interFoam cross-check of the sliding phase -> report.
+stages: {infiltration: true, stability: true, runout: true}
 
 section:
   # The 35 m instrumented strip [G21] at 38 deg [G21]: horizontal run 35 cos 38 = 27.580 m,
@@ -165,9 +160,14 @@ stability:
     - {label: "experiment (15 h after the start of the rain)", time: 54000.0}
 runout:
   rheologies: [saturation_power_law, bingham_biviscous]
-  # CHOICE (run time): particles 0.15 m apart (1120 for the 27 m2 failed mass), 10 s of flow
-  # (the mass slides ~20 m down the 38 deg slope onto the bench), interFoam cells 0.5 m (0.3 m
-  # took 94 s of wall time per simulated 1.7 s on the 2-core machine, 2026-12-16).
+  # CHOICE (run time): particles 0.15 m apart (1051 for the 25.5 m2 failed mass; not shown to be
+  # converged: issue 14). end_time is a cap: both laws stop by kinetic energy at ~20 s
+  # (benchmarks/results/ruedlingen_sph_runout.json); the transition's estimate is 34 s.
   particle_spacing: 0.15
-  end_time: 10.0
+  end_time: 40.0
+  # CHOICE (run time): interFoam, cells 0.5 m (0.3 m took 94 s of wall time per simulated 1.7 s
+  # on the 2-core machine, 2026-12-16), cross-checks the sliding phase only, the first 3 s (the
+  # mass reaches the foot of the slope at ~2.5 s); its mesh covers the section, not the bench
+  # the SPH extends.
   interfoam_cell_size: 0.5
+  interfoam_end_time: 3.0

@@ -50,6 +50,21 @@ def sph_centroids(sph_dir: Path, metrics: dict, at: float | None = None) -> tupl
     return tuple(np.asarray(meshio.read(f).points, float)[:, :2].mean(axis=0) for f in (first, last))
 
 
+def sph_profile(sph_dir: Path, metrics: dict, at: float, width: float, area: float) -> tuple[np.ndarray, np.ndarray]:
+    """(x, thickness) of the SPH mass in the frame nearest to time ``at``: particles binned in x
+    (bins of ``width``), each carrying ``area`` (m2 per metre), as interFoam's deposit.csv
+    (sum alpha V per x bin / bin width)."""
+    import meshio
+
+    frames = metrics["frames"]
+    times = [float(np.asarray(meshio.read(sph_dir / f).field_data["TimeValue"]).ravel()[0]) for f in frames]
+    x = np.asarray(meshio.read(sph_dir / frames[int(np.argmin(np.abs(np.asarray(times) - at)))]).points,
+                   float)[:, 0]
+    edges = np.arange(np.floor(x.min() / width) * width, x.max() + 2 * width, width)
+    counts, _ = np.histogram(x, edges)
+    return 0.5 * (edges[1:] + edges[:-1]), counts * area / width
+
+
 def compare_one(runout: Path, law: str, m_sph: float) -> dict:
     """One rheology; ``m_sph`` = the SPH mass (transition.json mass_kg_per_m, kg per metre)."""
     sph_dir, foam_dir = runout / f"sph_{law}", runout / f"foam_{law}"
@@ -114,12 +129,15 @@ def compare_one(runout: Path, law: str, m_sph: float) -> dict:
         "sph_peak_ke_in_window": sph_peak_window,
         "ke_rms_over_sph_peak": ke_rms,
         "deposit_rms_over_sph_max_thickness": dep_rms,
-        "front_note": ("front: SPH = outermost particle +- dx/2; interFoam = outermost cell centre "
-                       "with alpha > 0.5, so both carry an uncertainty of about one spacing"),
+        "front_note": ("front: the position beyond which the transition's front_mass_fraction of the "
+                       "mass lies (SPH: particles +- dx/2; interFoam: alpha V of the cells), or with "
+                       "fraction 0 the outermost particle / cell centre with alpha > 0.5; both carry "
+                       "an uncertainty of about one spacing"),
     }
 
 
 def plot(runout: Path, laws: list[str], out: Path) -> None:
+    rec = json.loads((runout / "transition.json").read_text())
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -131,15 +149,27 @@ def plot(runout: Path, laws: list[str], out: Path) -> None:
         sf = _series(runout / f"foam_{law}" / "series.csv")
         a1.plot(ss["t"], ss["kinetic_energy"], "-", color=c, label=f"SPH, {law}")
         a1.plot(sf["t"], sf["kinetic_energy"], "o--", color=c, ms=3, label=f"interFoam, {law}")
-        ds = _series(runout / f"sph_{law}" / "deposit.csv")
         df = _series(runout / f"foam_{law}" / "deposit.csv")
-        a2.plot(ds["x"], ds["thickness"], "-", color=c, label=f"SPH, {law}")
-        a2.plot(df["x"], df["thickness"], "--", color=c, label=f"interFoam, {law}")
+        ms = json.loads((runout / f"sph_{law}" / "metrics.json").read_text())
+        t_foam = float(sf["t"][-1])
+        if t_foam < float(ms["t_end"]) * (1 - 1e-6):
+            # interFoam covers the sliding phase only: both masses at its end time
+            dx = float(rec["dx"])
+            xs, ths = sph_profile(runout / f"sph_{law}", ms, t_foam, 2 * dx,
+                                  float(rec["polygon_area_m2"]) / float(rec["particles"]))
+            a2.plot(xs, ths, "-", color=c, label=f"SPH, {law}, t = {t_foam:.3g} s")
+            a2.plot(df["x"], df["thickness"], "--", color=c, label=f"interFoam, {law}, t = {t_foam:.3g} s")
+            ylab = "mass thickness at the interFoam end time (m)"
+        else:
+            ds = _series(runout / f"sph_{law}" / "deposit.csv")
+            a2.plot(ds["x"], ds["thickness"], ".", ms=3, color=c, label=f"SPH, {law}")
+            a2.plot(df["x"], df["thickness"], "--", color=c, label=f"interFoam, {law}")
+            ylab = "deposit thickness at the end (m)"
     a1.set_xlabel("t (s)")
     a1.set_ylabel("kinetic energy (J/m)")
     a1.legend(fontsize=7)
     a2.set_xlabel("x (m)")
-    a2.set_ylabel("deposit thickness at the end (m)")
+    a2.set_ylabel(ylab)
     a2.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=120)

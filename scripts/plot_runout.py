@@ -63,9 +63,17 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
     slip = np.asarray(failure["slip_polyline"], float)
     frames = {law: _frames(runout / f"sph_{law}") for law in laws}
     allpts = np.vstack([f[1] for law in laws for f in frames[law]] + [poly])
+    # particles that ran off the end of the bed and fall are not part of the picture's frame
+    above = allpts[allpts[:, 1] >= np.interp(allpts[:, 0], terrain[:, 0], terrain[:, 1]) - 1.0]
+    allpts = np.vstack([above, poly])
     pad = 0.15 * max(np.ptp(allpts[:, 0]), np.ptp(allpts[:, 1]), 1e-6)
     xlim = (allpts[:, 0].min() - pad, allpts[:, 0].max() + pad)
-    ylim = (allpts[:, 1].min() - pad, allpts[:, 1].max() + pad)
+    ypad = 0.15 * max(np.ptp(allpts[:, 1]), 1e-6)
+    ylim = (allpts[:, 1].min() - ypad, allpts[:, 1].max() + ypad)
+    # a runout many times longer than the drop is drawn with a vertical exaggeration (said so)
+    exag = max(1, int(round((xlim[1] - xlim[0]) / (ylim[1] - ylim[0]) / 4.0)))
+    long_ = exag > 1
+    vex = f" (vertical exaggeration {exag}x)" if long_ else ""
     vmax = max(float(f[2].max()) for law in laws for f in frames[law]) or 1.0
     ms = max(1.0, 6000.0 / max(len(frames[laws[0]][0][1]), 1) ** 1.0)
 
@@ -78,13 +86,17 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
         ax.plot(bed[:, 0], bed[:, 1], "k-", lw=1)
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
-        ax.set_aspect("equal")
+        ax.set_aspect(exag)
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
 
     # Figure 12: snapshots coloured by speed
     ncol = min(4, max(len(frames[law]) for law in laws))
-    fig, axes = plt.subplots(len(laws), ncol, figsize=(3.6 * ncol, 2.8 * len(laws)), squeeze=False)
+    if long_:   # one column per rheology, the times down the page
+        fig, axes = plt.subplots(ncol, len(laws), figsize=(7.0 * len(laws), 1.9 * ncol + 1.2), squeeze=False)
+        axes = axes.T
+    else:
+        fig, axes = plt.subplots(len(laws), ncol, figsize=(3.6 * ncol, 2.8 * len(laws)), squeeze=False)
     sc_ = None
     for i, law in enumerate(laws):
         fr = frames[law]
@@ -98,12 +110,16 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
             sc_ = ax.scatter(xy[:, 0], xy[:, 1], c=sp, s=min(ms, 8), vmin=0, vmax=vmax, cmap="turbo")
             ax.set_title(f"{law}, t = {t:.2f} s", fontsize=9)
     fig.colorbar(sc_, ax=axes, label="speed (m/s)", shrink=0.8)
-    fig.suptitle(f"{name}: SPH particles over the post-failure terrain")
+    fig.suptitle(f"{name}: SPH particles over the post-failure terrain{vex}")
     fig.savefig(report / NAMES[0])
     plt.close(fig)
 
     # Figure 13: initial mass and slip surface beside each deposit
-    fig, axes = plt.subplots(1, len(laws) + 1, figsize=(4.2 * (len(laws) + 1), 3.2), squeeze=False)
+    if long_:   # one row per panel
+        fig, axes = plt.subplots(len(laws) + 1, 1, figsize=(11.0, 2.2 * (len(laws) + 1) + 1.0), squeeze=False)
+        axes = axes.T
+    else:
+        fig, axes = plt.subplots(1, len(laws) + 1, figsize=(4.2 * (len(laws) + 1), 3.2), squeeze=False)
     ax = axes[0, 0]
     ground(ax)
     ax.plot(*zip(*[(p[0], p[1]) for p in scene["section"]["surface"]]), "k:", lw=0.8, label="ground before")
@@ -120,7 +136,8 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
         t, xy, sp = frames[law][-1]
         ax.scatter(xy[:, 0], xy[:, 1], s=min(ms, 4), c=f"C{k}")
         ax.set_title(f"end of run, {law}, t = {t:.2f} s", fontsize=9)
-    fig.suptitle(f"{name}: failed mass and slip surface beside the mass at the end of each run (deposit once it stops)")
+    fig.suptitle(f"{name}: failed mass and slip surface beside the mass at the end of each run "
+                 f"(deposit once it stops){vex}")
     fig.savefig(report / NAMES[1])
     plt.close(fig)
 

@@ -12,6 +12,9 @@ Outputs (``report/``): ``summary.json`` (every number the page shows, as read or
 (the same page, self-contained: the figures embedded as base64 PNG, no external reference).
 
 Definitions used on the page:
+- front tip: the position beyond which the transition's front_mass_fraction (1 %) of the mass
+  lies, the same definition for both solvers (scripts/transition.py FRONT_MASS_FRACTION); the
+  SPH's farthest particle is given beside it;
 - runout L: horizontal distance from the top of the scarp (the upper exit of the slip surface)
   to the front tip at the end; front travel: how far the front tip moved; centroid travel: the
   distance the mass centroid moved;
@@ -175,6 +178,9 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
            "front_initial": m["front_initial"], "front_final": m["front_final"],
            "front_travel_m": abs(m["front_final"] - m["front_initial"]),
            "runout_L_m": abs(m["front_final"] - top[0]),
+           "front_mass_fraction": m.get("front_mass_fraction", 0.0),
+           "farthest_particle_L_m": abs(m.get("front_farthest_final", m["front_final"]) - top[0]),
+           "wall_corrections": m.get("wall_corrections", 0),
            "centroid_travel_m": float(np.hypot(*(cent[-1] - cent[0]))),
            "peak_ke_J_per_m": m["peak_ke"], "peak_ke_time_s": float(s["t"][k]),
            "final_ke_J_per_m": m["final_ke"],
@@ -202,8 +208,9 @@ def foam_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
     k = int(np.argmax(s["kinetic_energy"]))
     case = d / "case"
     peak_u, peak_t = float("nan"), float("nan")
-    if (case / "0" / "V").exists():
-        n = len(foam_io.read_internal_field(case / "0" / "V"))
+    if (case / "0" / "C").exists():
+        # the cell centres (always a nonuniform list; V is `uniform` on a mesh of equal cells)
+        n = len(foam_io.read_internal_field(case / "0" / "C"))
         for name in fc.time_dirs(case):
             a = foam_io.read_internal_field(case / name / "alpha.slide", n)
             U = foam_io.read_internal_field(case / name / "U", n)
@@ -446,11 +453,17 @@ def headline(rep: dict) -> tuple[str, list[tuple[str, str]]]:
         rows.append(("failed area; mean S", f"{fmt(fm['area_m2'])} m2; {fmt(fm['mean_S'])}"))
         rows.append(("failed mass (in situ; SPH particles)",
                      f"{fmt(fm['mass_in_situ_kg_per_m'])} kg/m; {fmt(fm.get('sph_mass_kg_per_m'))} kg/m"))
-        for r in rep.get("runout", []):
-            if r.get("status") == "ok":
-                rows.append((f"runout L, {r['solver']} {r['rheology']}",
-                             f"{fmt(r['runout_L_m'])} m (front travel {fmt(r['front_travel_m'])} m, "
-                             f"H/L {fmt(r['H_over_L'], 3)}, peak v {fmt(r['peak_velocity_m_s'], 3)} m/s)"))
+        runs = [r for r in rep.get("runout", []) if r.get("status") == "ok"]
+        t_sph = max([r["t_end"] for r in runs if r["solver"] == "SPH"], default=0.0)
+        for r in runs:
+            # a cross-check that ran the sliding phase only is not a runout: say where it stopped
+            part = (f"; to t = {fmt(r['t_end'], 3)} s only, the sliding phase"
+                    if r["solver"] != "SPH" and r["t_end"] < t_sph * (1 - 1e-6)
+                    else f"; stopped at {fmt(r['t_end'], 3)} s" if r.get("stop_reason") == "ke_below_fraction"
+                    else f"; to t = {fmt(r['t_end'], 3)} s")
+            rows.append((f"runout L, {r['solver']} {r['rheology']}",
+                         f"{fmt(r['runout_L_m'])} m (front travel {fmt(r['front_travel_m'])} m, "
+                         f"H/L {fmt(r['H_over_L'], 3)}, peak v {fmt(r['peak_velocity_m_s'], 3)} m/s{part})"))
     else:
         for r in rep["references"]:
             rows.append((f"reference: {r['label']}", f"{_t(r['time_s'])} (not reproduced: no failure)"))
@@ -486,7 +499,9 @@ def markdown(rep: dict) -> str:
                 body.append([r.get("solver", "?"), r["rheology"], f"{r.get('status')}: {r.get('reason')}"]
                             + ["-"] * (len(hdr) - 3))
                 continue
-            body.append([r["solver"], r["rheology"], fmt(r["runout_L_m"]), fmt(r["front_travel_m"]),
+            far = (f" (farthest particle {fmt(r['farthest_particle_L_m'])})"
+                   if "farthest_particle_L_m" in r else "")
+            body.append([r["solver"], r["rheology"], fmt(r["runout_L_m"]) + far, fmt(r["front_travel_m"]),
                          fmt(r["centroid_travel_m"]),
                          f"{fmt(r['peak_ke_J_per_m'])} at {fmt(r['peak_ke_time_s'], 3)}",
                          f"{fmt(r['peak_velocity_m_s'], 3)} at {fmt(r['peak_velocity_time_s'], 3)} "

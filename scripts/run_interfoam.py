@@ -192,8 +192,26 @@ def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
     write_internal(case / "0" / "alpha.slide", alpha)
     write_internal(case / "0" / "S", S)
     info = {"cells": ncells, "air_above_m": H, "cell_size_m": h, "rho_slide": rho,
-            "front_direction": spec["output"]["front_direction"]}
+            "front_direction": spec["output"]["front_direction"],
+            "front_mass_fraction": float(spec["output"].get("front_mass_fraction", 0.0))}
     return case, info
+
+
+def mass_front(a: np.ndarray, V: np.ndarray, x: np.ndarray, direction: str, fraction: float) -> float:
+    """The x beyond which `fraction` of the slide (alpha V per cell) lies along `direction`, as the
+    SPH's front (scripts/transition.py FRONT_MASS_FRACTION); fraction 0: the outermost cell centre
+    with alpha > 0.5. NaN when there is no slide."""
+    sgn = -1.0 if direction == "-x" else 1.0
+    if fraction <= 0:
+        wet = a > 0.5
+        return float(x[wet].min() if sgn < 0 else x[wet].max()) if wet.any() else float("nan")
+    av = a * V
+    total = float(np.sum(av))
+    if not total > 0:
+        return float("nan")
+    order = np.argsort(-sgn * x, kind="stable")      # farthest first
+    beyond = np.cumsum(av[order])
+    return float(x[order[int(np.searchsorted(beyond, fraction * total, side="right"))]])
 
 
 def run(transition: Path, rheology: str, outdir: Path) -> dict:
@@ -218,18 +236,15 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
     t1 = time.perf_counter()
     fc.run_tool(case, "interFoam")
     wall = time.perf_counter() - t1
-    V = foam_io.read_internal_field(case / "0" / "V")
     C = foam_io.read_internal_field(case / "0" / "C")
+    # V is written `uniform` when every cell has the same volume (a staircase of whole cells)
+    V = foam_io.read_internal_field(case / "0" / "V", len(C))
     depth = info["cell_size_m"]                     # the 2D mesh is one cell deep: per metre = / depth
     rows = []
     for name in ["0"] + fc.time_dirs(case):
         a = foam_io.read_internal_field(case / name / "alpha.slide", len(V))
         U = (foam_io.read_internal_field(case / name / "U", len(V)) if name != "0" else np.zeros((len(V), 3)))
-        wet = a > 0.5
-        if not wet.any():
-            front = float("nan")
-        else:
-            front = float(C[wet, 0].min() if info["front_direction"] == "-x" else C[wet, 0].max())
+        front = mass_front(a, V, C[:, 0], info["front_direction"], info["front_mass_fraction"])
         ke = float(np.sum(0.5 * info["rho_slide"] * a * np.sum(U ** 2, axis=1) * V)) / depth
         av = a * V
         rows.append({"t": float(name), "kinetic_energy": ke, "front": front,

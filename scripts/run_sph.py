@@ -11,8 +11,10 @@ case: exit 2, NaN: exit 3) is passed on with its message.
 Stop and bed (issue 12): the transition's case stops by kinetic energy (``stop``: KE below 1 %
 of its peak for 0.5 s) within an end time and on a bed sized from the mass
 (scripts/transition.py). This module runs the case as ``case.json`` in OUTDIR and checks how it
-ended: when the mass reached the end of the bed (particles removed, or the front within
-BED_MARGIN spacings of the bed's end) the bed is extended by its own downslope length
+ended: when the mass reached the end of the bed (the front, beyond which the case's
+front_mass_fraction of the mass lies, within BED_MARGIN spacings of the bed's end: the solver stops
+there at once, ``stop.front_limit``; or more of the mass ran off the end than that fraction) the
+bed is extended by its own downslope length
 (``terrain.csv`` in OUTDIR) and the run repeated; when the run reached its end time still
 moving, the end time is doubled up to ``end_time_cap_s`` (runout.end_time) and the run
 repeated; at most MAX_ATTEMPTS runs. A run that never stops by kinetic energy raises
@@ -86,6 +88,10 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
         width = x1 - x0
         case["domain"][0] = min(case["domain"][0], x0 - 0.1 * width)
         case["domain"][1] = max(case["domain"][1], x1 + 0.1 * width)
+        # stop at once when the front comes within BED_MARGIN spacings of the bed's end (the run
+        # is repeated on a longer bed: the rest of this one would be wasted)
+        margin = BED_MARGIN * float(case["dx"])
+        case.setdefault("stop", {})["front_limit"] = bed_end + margin if minus else bed_end - margin
         (outdir / "case.json").write_text(json.dumps(case, indent=2) + "\n")
         # the solver's progress line (every 2 s of wall time) streams into sph.log and into this
         # stage's log as it runs, not at the end
@@ -103,8 +109,12 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
         if p.returncode != 0:
             raise RuntimeError(f"slidechain-sph failed (exit {p.returncode}): {''.join(tail)[-2000:]}")
         m = json.loads((outdir / "metrics.json").read_text())
-        reached = (m["removed_particles"] > 0
-                   or abs(m["front_final"] - bed_end) < BED_MARGIN * float(case["dx"]))
+        # particles that ran off the end of the bed: more than the mass beyond the front (the
+        # front_mass_fraction, 0: any) means the bed was too short
+        lost = m["removed_particles"] / (m["particles"] + m["removed_particles"])
+        reached = (m["stop_reason"] == "front_limit"
+                   or lost > float(case["output"].get("front_mass_fraction", 0.0))
+                   or abs(m["front_final"] - bed_end) < margin)
         attempts.append({"end_time_s": case["end_time"], "bed_end_x": bed_end,
                          "stop_reason": m["stop_reason"], "t_end": m["t_end"],
                          "front_final": m["front_final"], "removed_particles": m["removed_particles"],

@@ -60,6 +60,11 @@ MU_MIN = 0.1             # minimal friction coefficient of the energy line (trav
 END_FACTOR = 4.0         # end time = END_FACTOR x path / sqrt(2 g H)
 STOP_KE_FRACTION = 0.01  # stop when KE < 1 % of its peak ...
 STOP_HOLD_TIME = 0.5     # ... for 0.5 s
+# The front (and so the runout) of both solvers: the position beyond which 1 % of the mass lies.
+# The farthest particle is not a deposit: on the Ruedlingen mass a few particles of a one-particle
+# sheet glide 300 m while 90 % of the mass lies within 30 m of the slope foot (2026-12-16,
+# benchmarks/results/ruedlingen_sph_runout.json); the farthest particle is still reported.
+FRONT_MASS_FRACTION = 0.01
 G = 9.81
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
 SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
@@ -269,7 +274,8 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
             "tension_cutoff": True,
             "walls": {"boundary": "navier_slip", "slip_length": ro["slip_length"],
                       "terrain": "terrain.csv"},
-            "output": {"front_direction": downslope, "frame_interval": frame_interval(ro)},
+            "output": {"front_direction": downslope, "frame_interval": frame_interval(ro),
+                       "front_mass_fraction": FRONT_MASS_FRACTION},
             "domain": [x_lo - width, x_hi + width,
                        min(ys) - 0.5 * width, max(ys) + 0.5 * width],
         }
@@ -300,6 +306,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
         "end_time_cap_s": float(ro["end_time"]),
         "interfoam_end_time_s": float(ro.get("interfoam_end_time") or 0.0) or end_time,
         "stop": {"ke_fraction": STOP_KE_FRACTION, "hold_time": STOP_HOLD_TIME},
+        "front_mass_fraction": FRONT_MASS_FRACTION,
     }
     (outdir / "transition.json").write_text(json.dumps(rec, indent=2) + "\n")
     return rec

@@ -77,7 +77,9 @@ def test_report_gives_the_runout_of_every_rheology_and_solver(wet_report):
             assert r["lost"] == m["removed_particles"] == 0
         else:
             assert r["mass_error"] == m["volume_change"]
-        line = f"| {solver} | {law} | {rp.fmt(r['runout_L_m'])} | {rp.fmt(r['front_travel_m'])} |"
+        far = (f" (farthest particle {rp.fmt(abs(m['front_farthest_final'] - top_x))})"
+               if solver == "SPH" else "")
+        line = f"| {solver} | {law} | {rp.fmt(r['runout_L_m'])}{far} | {rp.fmt(r['front_travel_m'])} |"
         assert line in md, line
         assert f"runout L, {solver} {law} | {rp.fmt(r['runout_L_m'])} m" in md
     # the SPH's peak KE time read back from its series

@@ -176,3 +176,28 @@ def test_slope_example_runs_on_a_terrain_polyline(sph_build: Path, tmp_path: Pat
     s = mesh.point_data["S"]
     assert set(np.round(s, 6)) <= {0.25, 0.36}
     assert np.all(mesh.point_data["viscosity"] <= case["rheology_coeffs"]["mu_max"])
+
+
+def test_interfoam_front_is_the_mass_fraction_of_the_sph(sph_build, tmp_path):
+    """Both solvers define the front as the position beyond which the transition's
+    front_mass_fraction of the mass lies. The interFoam version (alpha V of the cells) against
+    the SPH solver itself on the same line of equal masses (cells of width dx centred on the
+    particles; the SPH adds dx/2 along the travel direction): x_i = (i + 1/2) dx, 100 of them."""
+    from scripts.run_interfoam import mass_front
+
+    dx, n = 0.1, 100
+    x = (np.arange(n) + 0.5) * dx
+    parts = tmp_path / "p.csv"
+    np.savetxt(parts, np.column_stack([x, np.full(n, 0.05)]), delimiter=",", header="x,y", comments="")
+    for direction, sgn in (("+x", 1.0), ("-x", -1.0)):
+        for frac in (0.0, 0.01, 0.05, 0.3):
+            case = {"dx": dx, "end_time": 1e-6, "particles": str(parts), "rheology": "newtonian",
+                    "rheology_coeffs": {"mu": 1.0}, "gravity": [0.0, 0.0], "sound_speed": 10.0,
+                    "output": {"front_direction": direction, "front_mass_fraction": frac}}
+            (tmp_path / "case.json").write_text(json.dumps(case))
+            out = tmp_path / f"o{direction}{frac}"
+            subprocess.run([str(sph_build / "slidechain-sph"), "run", str(tmp_path / "case.json"), "--out", str(out)],
+                           check=True, capture_output=True)
+            sph = json.loads((out / "metrics.json").read_text())["front_initial"]
+            foam = mass_front(np.ones(n), np.ones(n), x, direction, frac)
+            assert sph == pytest.approx(foam + sgn * 0.5 * dx, abs=1e-9), (direction, frac)

@@ -267,12 +267,17 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     c.series_interval = o.num("series_interval", 0, 0, inf);
     c.deposit_bin = o.num("deposit_bin", 0, 0, inf);
     c.front_positive_x = o.choice("front_direction", "+x", {"+x", "-x"}) == "+x";
+    c.front_mass_fraction = o.num("front_mass_fraction", 0, 0, 0.5);
     o.finish();
   }
   if (r.has("stop")) {
     Reader s(r.get("stop"), "stop.", source);
     c.stop_ke_fraction = s.num("ke_fraction", 0, 0, 1);
     c.stop_hold_time = s.num("hold_time", 0.5, 0, inf);
+    if (s.has("front_limit")) {
+      c.has_front_limit = true;
+      c.front_limit = s.num("front_limit", 0, -inf, inf);
+    }
     c.stop_min_time = s.num("min_time", 0, 0, inf);
     s.finish();
   }

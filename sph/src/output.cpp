@@ -94,6 +94,8 @@ void write_metrics(const std::string& path, const Solver& s, const RunSummary& r
     << "  \"t_end\": " << r.t_end << ",\n"
     << "  \"front_initial\": " << r.front_initial << ",\n"
     << "  \"front_final\": " << r.front_final << ",\n"
+    << "  \"front_mass_fraction\": " << s.config().front_mass_fraction << ",\n"
+    << "  \"front_farthest_final\": " << s.front_at(0.0) << ",\n"
     << "  \"runout\": " << r.runout << ",\n"
     << "  \"final_ke\": " << r.ke_final << ",\n"
     << "  \"peak_ke\": " << r.ke_peak << ",\n"
@@ -165,6 +167,15 @@ RunSummary Solver::run(const std::string& outdir, bool progress) {
           if (t_ - below_since >= c_.stop_hold_time) { r.stop_reason = "ke_below_fraction"; break; }
         } else {
           below_since = -1;
+        }
+      }
+      // every 10 steps (the mass-fraction front sorts the particles): a front past the end of
+      // the bed means the bed is too short, and the rest of the run would be wasted
+      if (c_.has_front_limit && steps_ % 10 == 0) {
+        const double fr = front();
+        if (c_.front_positive_x ? fr > c_.front_limit : fr < c_.front_limit) {
+          r.stop_reason = "front_limit";
+          break;
         }
       }
       const auto now = clock::now();

@@ -923,10 +923,31 @@ double Solver::kinetic_energy() const {
   return block_sum(n, e.data());
 }
 
-double Solver::front() const {
-  if (f_.size() == 0) return std::numeric_limits<double>::quiet_NaN();
-  if (c_.front_positive_x) return *std::max_element(f_.x.begin(), f_.x.end()) + 0.5 * dx_;
-  return *std::min_element(f_.x.begin(), f_.x.end()) - 0.5 * dx_;
+double Solver::front() const { return front_at(c_.front_mass_fraction); }
+
+double Solver::front_at(double fraction) const {
+  const size_t n = f_.size();
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double sgn = c_.front_positive_x ? 1.0 : -1.0;
+  if (fraction <= 0) {
+    if (c_.front_positive_x) return *std::max_element(f_.x.begin(), f_.x.end()) + 0.5 * dx_;
+    return *std::min_element(f_.x.begin(), f_.x.end()) - 0.5 * dx_;
+  }
+  // farthest first along the travel direction; ties broken by particle id (deterministic)
+  std::vector<int32_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = static_cast<int32_t>(i);
+  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+    const double xa = sgn * f_.x[a], xb = sgn * f_.x[b];
+    return xa != xb ? xa > xb : f_.id[a] < f_.id[b];
+  });
+  double total = 0;
+  for (size_t i = 0; i < n; ++i) total += f_.m[i];
+  double beyond = 0;
+  for (size_t k = 0; k < n; ++k) {
+    beyond += f_.m[order[k]];
+    if (beyond > fraction * total) return f_.x[order[k]] + sgn * 0.5 * dx_;
+  }
+  return f_.x[order[n - 1]] + sgn * 0.5 * dx_;
 }
 
 double Solver::max_height() const {

@@ -62,8 +62,14 @@ struct Case {
   double series_interval = 0.0;  // s; 0: every step
   double deposit_bin = 0.0;      // m; 0: dx
   bool front_positive_x = true;
+  // the front: the position along the travel direction beyond which this fraction of the mass
+  // lies (0: the farthest particle). A mass fraction keeps a few spray particles gliding ahead
+  // of the deposit from defining the runout.
+  double front_mass_fraction = 0.0;
   double stop_ke_fraction = 0.0;  // 0: off
   double stop_hold_time = 0.5;    // s
+  bool has_front_limit = false;   // stop.front_limit: stop once the front passes this x (the end
+  double front_limit = 0.0;       // of a bed that is too short: the caller extends it and reruns)
   double stop_min_time = 0.0;     // s
   std::string particles_file;     // resolved path
 };

@@ -70,7 +70,10 @@ class Solver {
   long steps() const { return steps_; }
   double dt_last() const { return dt_; }
   double kinetic_energy() const;
-  double front() const;       // max x + dx/2 (or min x - dx/2 for front_direction -x)
+  double front() const;       // front_at(output.front_mass_fraction)
+  // the x beyond which `fraction` of the mass lies (+ dx/2 along the travel direction);
+  // fraction 0: max x + dx/2 (or min x - dx/2 for front_direction -x), the farthest particle
+  double front_at(double fraction) const;
   double max_height() const;  // max y + dx/2
   double c0() const { return c0_; }
   double h() const { return kernel_.h; }

@@ -1,0 +1,90 @@
+"""The SPH runout of the Ruedlingen failed mass, per rheology, with the spread of its deposit.
+
+Not a test (no assertion). Runs the transition and the SPH stage on the default scene's failed
+mass (results/ruedlingen, from `make run`) from a copy of scene.json with `runout.end_time` set
+to END_TIME, in a temporary folder (results/ stays as it is), and records per rheology: particles, attempts
+(the bed is doubled each time the mass reaches its end), stop reason and time, wall time, the
+runout of the front beyond which 1 % of the mass lies (what the chain reports) and of the
+farthest particle, the spread of the deposit as
+percentiles of the particles' x, the thickest deposit,
+particles lost and the wall-guard corrections. Writes benchmarks/results/ruedlingen_sph_runout.json.
+
+Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...]
+       (default: the scene's runout.rheologies; run `make run` first)
+"""
+from __future__ import annotations
+
+import json
+import platform
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from scripts import run_sph, transition  # noqa: E402
+
+SRC = ROOT / "results" / "ruedlingen"
+OUT = ROOT / "benchmarks" / "results" / "ruedlingen_sph_runout.json"
+END_TIME = 40.0          # s: the transition's estimate for this mass is 34 s
+PERCENTILES = (1, 5, 10, 50, 90)
+
+
+def main(argv: list[str]) -> int:
+    if not (SRC / "stability" / "failure.json").exists():
+        print(f"{SRC}/stability/failure.json is missing: run `make run` first", file=sys.stderr)
+        return 2
+    scene = json.loads((SRC / "scene.json").read_text())
+    scene["stages"]["runout"] = True
+    scene["runout"]["end_time"] = END_TIME
+    laws = argv or list(scene["runout"]["rheologies"])
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        (work / "scene.json").write_text(json.dumps(scene))
+        shutil.copytree(SRC / "stability", work / "stability")
+        transition.main([str(work / "scene.json"), str(work / "stability"), str(work / "runout")])
+        rec = json.loads((work / "runout" / "transition.json").read_text())
+        for law in laws:
+            t0 = time.perf_counter()
+            m = run_sph.run(work / "runout" / "transition.json", law, work / "runout" / f"sph_{law}")
+            wall = time.perf_counter() - t0
+            import meshio
+
+            last = meshio.read(work / "runout" / f"sph_{law}" / m["frames"][-1])
+            x = np.asarray(last.points, float)[:, 0]
+            dep = np.loadtxt(work / "runout" / f"sph_{law}" / "deposit.csv", delimiter=",", skiprows=1,
+                             ndmin=2)
+            surf = np.asarray(scene["section"]["surface"], float)
+            foot = float(surf[surf[:, 1] <= surf[:, 1].min() + 1e-9, 0].max())  # end of the bench
+            rows.append({
+                "rheology": law, "particles": rec["particles"], "dx_m": rec["dx"],
+                "attempts": len(m["attempts"]), "bed_end_x_m": m["bed_end_x"],
+                "stop_reason": m["stop_reason"], "t_end_s": m["t_end"], "wall_time_s": wall,
+                "front_initial_x_m": m["front_initial"], "front_final_x_m": m["front_final"],
+                "front_mass_fraction": m["front_mass_fraction"], "runout_m": m["runout"],
+                "front_farthest_final_x_m": m["front_farthest_final"],
+                "runout_farthest_particle_m": abs(m["front_farthest_final"] - m["front_initial"]),
+                "x_percentiles_m": {str(p): float(np.percentile(x, p)) for p in PERCENTILES},
+                "slope_foot_x_m": foot,
+                "max_deposit_thickness_m": float(dep[:, 3].max()),
+                "removed_particles": m["removed_particles"], "wall_corrections": m["wall_corrections"],
+                "peak_ke_J_per_m": m["peak_ke"], "final_ke_J_per_m": m["final_ke"],
+            })
+            print(json.dumps(rows[-1]), flush=True)
+    OUT.write_text(json.dumps({
+        "what": "SPH runout of the Ruedlingen failed mass, per rheology",
+        "command": "python benchmarks/ruedlingen_sph_runout.py",
+        "machine": platform.node(), "date": time.strftime("%Y-%m-%d"),
+        "end_time_cap_s": END_TIME, "rows": rows}, indent=2) + "\n")
+    print(f"wrote {OUT}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
