@@ -7,7 +7,9 @@ Inputs: ``scene.json``, the infiltration folder (``fields_<t>.vtu``, ``sensors.c
   times: up to eight written times spread over the run;
 - ``pore_pressure.png``: pore-water pressure (kPa) at the same times, with the psi = 0 line;
 - ``sensors.png``: theta and suction (kPa) against time at every sensor (Figures 6-7 show C;
-  a scene without sensors gets a figure saying so);
+  a scene without sensors gets a figure saying so), with the scene's ``measurements`` drawn
+  over them (circles); ``measured_vs_model.json``: each measured series against the model at
+  its sensor (RMS and mean difference at the measured times; [] when the scene has none);
 - ``front_speed.json``: the wetting-front depth below the crest against time and its speed,
   beside the kinematic estimate q / (theta_behind - theta_0), with theta_behind the water
   content at which K(theta) = q (unit-gradient flow behind a sharp front).
@@ -216,7 +218,27 @@ def plot_pore_pressure(scene: dict, infil: Path, out: Path) -> None:
     plt.close(fig)
 
 
-def plot_sensors(scene: dict, infil: Path, out: Path) -> None:
+def measured_vs_model(scene: dict, data: dict) -> list[dict]:
+    """Every measured series of the scene (``measurements``) against the model at its sensor:
+    the model linearly interpolated at the measured times within the modelled period; RMS and
+    mean difference (model - measured) in the quantity's unit."""
+    out = []
+    t = np.asarray(data["t"], float)
+    for m in scene.get("measurements", []):
+        tm, vm = np.asarray(m["t"], float), np.asarray(m["value"], float)
+        keep = (tm >= t[0]) & (tm <= t[-1])
+        model = np.interp(tm[keep], t, np.asarray(data[f"{m['sensor']}_{m['quantity']}"], float))
+        d = model - vm[keep]
+        out.append({"sensor": m["sensor"], "quantity": m["quantity"], "label": m["label"],
+                    "points": int(keep.sum()), "points_outside_model_period": int((~keep).sum()),
+                    "rms": float(np.sqrt(np.mean(d ** 2))) if keep.any() else None,
+                    "mean_difference": float(np.mean(d)) if keep.any() else None,
+                    "unit": "-" if m["quantity"] == "theta" else "kPa"})
+    return out
+
+
+def plot_sensors(scene: dict, infil: Path, out: Path) -> list[dict]:
+    """The sensors figure; returns measured_vs_model (the series it drew over the model's)."""
     from scripts.infiltration_post import read_csv
 
     plt = use()
@@ -226,15 +248,23 @@ def plot_sensors(scene: dict, infil: Path, out: Path) -> None:
         ax.text(0.5, 0.5, f"{scene['scene']['name']}: the scene has no sensors", ha="center", va="center")
         fig.savefig(out)
         plt.close(fig)
-        return
+        return []
     data = read_csv(infil / "sensors.csv")
     t_min = data["t"] / 60.0
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     allsuc = []
+    colour = {}
     for name in scene["sensors"]:
-        a1.plot(t_min, data[f"{name}_theta"], label=name)
-        a2.plot(t_min, data[f"{name}_suction_kPa"], label=name)
+        (line,) = a1.plot(t_min, data[f"{name}_theta"], label=name)
+        colour[name] = line.get_color()
+        a2.plot(t_min, data[f"{name}_suction_kPa"], label=name, color=colour[name])
         allsuc.append(np.asarray(data[f"{name}_suction_kPa"], float))
+    for m in scene.get("measurements", []):
+        ax = a1 if m["quantity"] == "theta" else a2
+        ax.plot(np.asarray(m["t"], float) / 60.0, m["value"], "o", ms=3.5, mfc="none",
+                color=colour[m["sensor"]], label=f"{m['sensor']} measured: {m['label']}")
+        if m["quantity"] == "suction_kPa":
+            allsuc.append(np.asarray(m["value"], float))
     for r in scene["rainfall"]:
         if r["intensity"] > 0:
             for a in (a1, a2):
@@ -252,10 +282,14 @@ def plot_sensors(scene: dict, infil: Path, out: Path) -> None:
         a2.set_yticks(ticks)
         a2.set_yticklabels([f"{v:g}" for v in ticks])
     a2.set_xlabel("t (min); shaded: rainfall")
-    a1.set_title(f"{scene['scene']['name']}: sensors")
-    a1.legend()
+    a1.set_title(f"{scene['scene']['name']}: sensors"
+                 + ("; circles: measured" if scene.get("measurements") else ""))
+    a1.legend(fontsize=7)
+    if any(m["quantity"] == "suction_kPa" for m in scene.get("measurements", [])):
+        a2.legend(fontsize=7)
     fig.savefig(out)
     plt.close(fig)
+    return measured_vs_model(scene, data)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -269,7 +303,8 @@ def main(argv: list[str] | None = None) -> int:
     report.mkdir(parents=True, exist_ok=True)
     plot_contours(scene, infil, report / "theta_contours.png")
     plot_pore_pressure(scene, infil, report / "pore_pressure.png")
-    plot_sensors(scene, infil, report / "sensors.png")
+    measured = plot_sensors(scene, infil, report / "sensors.png")
+    (report / "measured_vs_model.json").write_text(json.dumps(measured, indent=2) + "\n")
     fs = front_speed(scene, infil)
     (report / "front_speed.json").write_text(json.dumps(fs, indent=2) + "\n")
     return 0

@@ -365,6 +365,9 @@ def gather(scene: dict, scene_yaml_text: str, results: Path, bench: Path, report
             "storage_initial", "storage_final", "mass_error_abs_final", "mass_error_final",
             "mass_error_max")}
         rep["mass_balance"]["storage_change"] = infil["storage_final"] - infil["storage_initial"]
+    measured = _read_json(report / "measured_vs_model.json")
+    if measured:
+        rep["measured_vs_model"] = measured
     rep["wall_times"] = wall_times(bench)
     rep["choices"] = choices(scene_yaml_text)
     rep["versions"] = versions if versions is not None else tool_versions()
@@ -469,6 +472,12 @@ def headline(rep: dict) -> tuple[str, list[tuple[str, str]]]:
             rows.append((f"reference: {r['label']}", f"{_t(r['time_s'])} (not reproduced: no failure)"))
         if rep["status"] in ("stable", "unstable_initially", "dry"):
             rows.append(("runout", "skipped: no failure"))
+    # the stages that compute (plots and the report itself are in the page's table)
+    heavy = [w for w in rep.get("wall_times", []) if not w["rule"].startswith(("plot_", "write_"))]
+    if heavy:
+        rows.append(("wall time per stage (s)",
+                     ", ".join(f"{w['rule']} {fmt(w['wall_s'], 3)}" for w in heavy)
+                     + f"; total {fmt(sum(w['wall_s'] for w in heavy), 3)} (summed; stages run two at a time)"))
     return first, rows
 
 
@@ -533,6 +542,14 @@ def markdown(rep: dict) -> str:
                        fmt(mb["seepage"]), fmt(mb["storage_change"]),
                        f"{fmt(mb['mass_error_abs_final'], 3)}; {fmt(mb['mass_error_final'], 3)}; "
                        f"{fmt(mb['mass_error_max'], 3)}"]]) + [""]
+    if rep.get("measured_vs_model"):
+        md += ["## Sensors against the measurements the scene declares (model - measured)", ""]
+        md += _table(["sensor", "quantity", "measured", "points", "RMS", "mean"],
+                     [[m["sensor"], m["quantity"], m["label"],
+                       f"{m['points']}" + (f" (+{m['points_outside_model_period']} outside the modelled period)"
+                                           if m["points_outside_model_period"] else ""),
+                       f"{fmt(m['rms'], 3)} {m['unit']}", f"{fmt(m['mean_difference'], 3)} {m['unit']}"]
+                      for m in rep["measured_vs_model"]]) + [""]
     if rep["references"]:
         md += ["## Failure time against the references the scene declares", ""]
         md += _table(["reference", "time", "ours - reference (min)"],

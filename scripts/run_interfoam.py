@@ -39,7 +39,9 @@ volume_change = (final + out - initial) / initial, the mass-balance error. A sce
 not fail gets ``{"status": "skipped"}``. A tool failure or a NaN (FoamError), or a mass-balance error above VOLUME_TOLERANCE, exits 1 and writes no
 metrics.json.
 
-Entry: ``python -m scripts.run_interfoam TRANSITION_JSON RHEOLOGY OUTDIR``.
+Entry: ``python -m scripts.run_interfoam TRANSITION_JSON RHEOLOGY OUTDIR [SCENE_JSON FAILURE_JSON]``
+(the rule passes both, its declared inputs; without them results/<scene>/scene.json and
+stability/failure.json next to the runout folder).
 """
 from __future__ import annotations
 
@@ -117,22 +119,35 @@ def mass_thickness(poly: np.ndarray, terrain: np.ndarray) -> float:
     return float(np.max(top - np.interp(xs, terrain[:, 0], terrain[:, 1])))
 
 
-def outflow(case: Path) -> float:
+def outflow(case: Path, until: float | None = None) -> float:
     """Slide volume that left through the atmosphere patch (m3 for the one-cell-deep mesh): the
     time integral of the template's ``outflow`` function object (sum of alphaPhi0.slide over
-    the patch, every time step)."""
+    the patch, every time step), to the end or to time ``until``."""
     dat = case / "postProcessing" / "outflow" / "0" / "surfaceFieldValue.dat"
     data = np.loadtxt(dat, comments="#", ndmin=2)
     t, q = data[:, 0], data[:, 1]
-    return float(np.sum(q * np.diff(np.concatenate([[0.0], t]))))
+    dv = q * np.diff(np.concatenate([[0.0], t]))
+    if until is not None:
+        dv = dv[t <= until * (1 + 1e-9)]
+    return float(np.sum(dv))
 
 
-def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
+def inputs(transition: Path, scene: Path | None, failure: Path | None) -> tuple[Path, Path]:
+    """The scene record and the failure the run reads: given (the rule passes both, declared as
+    its inputs), else the layout's results/<scene>/scene.json and stability/failure.json."""
+    res = Path(transition).parent.parent
+    return (Path(scene) if scene else res / "scene.json",
+            Path(failure) if failure else res / "stability" / "failure.json")
+
+
+def prepare(transition: Path, rheology: str, outdir: Path, scene_path: Path | None = None,
+            failure_path: Path | None = None) -> tuple[Path, dict]:
     rec = json.loads(transition.read_text())
     rdir = transition.parent
     spec = json.loads((rdir / rec["cases"][rheology]).read_text())
-    failure = json.loads((rdir.parent / "stability" / "failure.json").read_text())
-    scene = json.loads((rdir.parent / "scene.json").read_text())
+    scene_path, failure_path = inputs(transition, scene_path, failure_path)
+    failure = json.loads(failure_path.read_text())
+    scene = json.loads(scene_path.read_text())
     terrain = read_csv(rdir / spec["walls"]["terrain"])
     parts = read_csv(rdir / spec["particles"])
     poly = np.asarray(failure["failed_polygon"], float)
@@ -197,24 +212,29 @@ def prepare(transition: Path, rheology: str, outdir: Path) -> tuple[Path, dict]:
     return case, info
 
 
-def mass_front(a: np.ndarray, V: np.ndarray, x: np.ndarray, direction: str, fraction: float) -> float:
+def mass_front(a: np.ndarray, V: np.ndarray, x: np.ndarray, direction: str, fraction: float,
+               gone: float = 0.0) -> float:
     """The x beyond which `fraction` of the slide (alpha V per cell) lies along `direction`, as the
-    SPH's front (scripts/transition.py FRONT_MASS_FRACTION); fraction 0: the outermost cell centre
-    with alpha > 0.5. NaN when there is no slide."""
+    SPH's front (scripts/transition.py FRONT_MASS_FRACTION); ``gone``: the volume that already
+    left the mesh, counted beyond the front as the SPH counts the particles that left its domain.
+    Fraction 0: the outermost cell centre with alpha > 0.5. NaN when there is no slide."""
     sgn = -1.0 if direction == "-x" else 1.0
     if fraction <= 0:
         wet = a > 0.5
         return float(x[wet].min() if sgn < 0 else x[wet].max()) if wet.any() else float("nan")
     av = a * V
-    total = float(np.sum(av))
-    if not total > 0:
+    total = float(np.sum(av)) + gone
+    if not np.sum(av) > 0:
         return float("nan")
     order = np.argsort(-sgn * x, kind="stable")      # farthest first
-    beyond = np.cumsum(av[order])
+    beyond = gone + np.cumsum(av[order])
+    if gone > fraction * total:
+        return float(x[order[0]])
     return float(x[order[int(np.searchsorted(beyond, fraction * total, side="right"))]])
 
 
-def run(transition: Path, rheology: str, outdir: Path) -> dict:
+def run(transition: Path, rheology: str, outdir: Path, scene: Path | None = None,
+        failure: Path | None = None) -> dict:
     rec = json.loads(transition.read_text())
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -232,7 +252,7 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
         raise FileNotFoundError(f"{fc.LIBRARY} is missing: run `make setup` (scripts/build_openfoam_lib.sh)")
     apply_env()
     t0 = time.perf_counter()
-    case, info = prepare(transition, rheology, outdir)
+    case, info = prepare(transition, rheology, outdir, scene, failure)
     t1 = time.perf_counter()
     fc.run_tool(case, "interFoam")
     wall = time.perf_counter() - t1
@@ -244,7 +264,8 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
     for name in ["0"] + fc.time_dirs(case):
         a = foam_io.read_internal_field(case / name / "alpha.slide", len(V))
         U = (foam_io.read_internal_field(case / name / "U", len(V)) if name != "0" else np.zeros((len(V), 3)))
-        front = mass_front(a, V, C[:, 0], info["front_direction"], info["front_mass_fraction"])
+        gone = outflow(case, float(name)) if info["front_mass_fraction"] > 0 and name != "0" else 0.0
+        front = mass_front(a, V, C[:, 0], info["front_direction"], info["front_mass_fraction"], gone)
         ke = float(np.sum(0.5 * info["rho_slide"] * a * np.sum(U ** 2, axis=1) * V)) / depth
         av = a * V
         rows.append({"t": float(name), "kinetic_energy": ke, "front": front,
@@ -288,11 +309,12 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 3:
-        print("usage: python -m scripts.run_interfoam TRANSITION_JSON RHEOLOGY OUTDIR", file=sys.stderr)
+    if len(argv) not in (3, 5):
+        print("usage: python -m scripts.run_interfoam TRANSITION_JSON RHEOLOGY OUTDIR [SCENE_JSON FAILURE_JSON]",
+              file=sys.stderr)
         return 2
     try:
-        m = run(Path(argv[0]), argv[1], Path(argv[2]))
+        m = run(Path(argv[0]), argv[1], Path(argv[2]), *(Path(a) for a in argv[3:]))
     except (fc.FoamError, ValueError, FileNotFoundError) as exc:
         print(f"interfoam: {exc}", file=sys.stderr)
         return 1

@@ -586,6 +586,20 @@ def _semantic_errors(scene: dict) -> list[str]:
             errs.append(f"sensors.{name} = {[x, y]!r}: outside the section (must lie strictly "
                         "between x_left and x_right, above the base and below the surface)")
 
+    for k, m in enumerate(scene["measurements"]):
+        if m["sensor"] not in scene["sensors"]:
+            errs.append(f"measurements[{k}].sensor = {m['sensor']!r}: not a sensor of the scene (sensors: "
+                        f"{', '.join(scene['sensors']) or 'none'})")
+        if len(m["t"]) != len(m["value"]):
+            errs.append(f"measurements[{k}]: {len(m['t'])} times but {len(m['value'])} values (one value "
+                        "per time)")
+        bad = next((i for i in range(1, len(m["t"])) if m["t"][i] < m["t"][i - 1]), None)
+        if bad is not None:
+            errs.append(f"measurements[{k}].t[{bad}] = {m['t'][bad]!r}: before t[{bad - 1}] = "
+                        f"{m['t'][bad - 1]!r} (times must not decrease)")
+        if m["quantity"] == "theta" and any(not 0.0 <= v <= 1.0 for v in m["value"]):
+            errs.append(f"measurements[{k}].value: a water content outside [0, 1]")
+
     # Numerics.
     inf = scene["infiltration"]
     if not inf["dt_min"] <= inf["dt_initial"] <= inf["dt_max"]:

@@ -61,9 +61,10 @@ END_FACTOR = 4.0         # end time = END_FACTOR x path / sqrt(2 g H)
 STOP_KE_FRACTION = 0.01  # stop when KE < 1 % of its peak ...
 STOP_HOLD_TIME = 0.5     # ... for 0.5 s
 # The front (and so the runout) of both solvers: the position beyond which 1 % of the mass lies.
-# The farthest particle is not a deposit: on the Ruedlingen mass a few particles of a one-particle
-# sheet glide 300 m while 90 % of the mass lies within 30 m of the slope foot (2026-12-16,
-# benchmarks/results/ruedlingen_sph_runout.json); the farthest particle is still reported.
+# The farthest particle is not a deposit: on the Ruedlingen mass (saturation law) a few isolated
+# particles glide ~300 m beyond the start while half of the mass lies within 23 m of the slope
+# foot and 10 % beyond 140 m (2026-12-16, benchmarks/results/ruedlingen_sph_runout.json); the
+# farthest particle is still reported.
 FRONT_MASS_FRACTION = 0.01
 G = 9.81
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)

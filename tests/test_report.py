@@ -10,6 +10,7 @@ import csv
 import json
 import re
 
+import numpy as np
 import pytest
 
 from scripts import report as rp
@@ -165,3 +166,31 @@ def test_pvd_collections_list_each_file_with_its_time(tmp_path):
     text = out.read_text()
     assert re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', text) == [
         ("0.15", "frames/frame_00003.vtu"), ("0.3", "frames/b.vtu")]
+
+
+def test_measured_series_are_drawn_and_compared_at_their_sensor(tmp_path):
+    """A scene's measurements against the model at the measured times (linear interpolation of
+    sensors.csv), by hand: model theta = 0.1 + 1e-4 t and suction = 10 - 0.01 t; the
+    'measurements' are the model + 0.02 and - 0.5 kPa, one point after the modelled period
+    (counted, not compared)."""
+    from scripts import plot_infiltration as pi
+
+    t = np.linspace(0.0, 600.0, 7)
+    with open(tmp_path / "sensors.csv", "w") as fh:
+        fh.write("t,C_psi,C_theta,C_suction_kPa\n")
+        for v in t:
+            fh.write(f"{v},{-(10 - 0.01 * v) / 9.81},{0.1 + 1e-4 * v},{10 - 0.01 * v}\n")
+    tm = np.array([30.0, 250.0, 590.0])
+    scene = {"scene": {"name": "measured"}, "sensors": {"C": [0.0, 0.0]},
+             "rainfall": [{"start": 0.0, "end": 600.0, "intensity": 1e-5}],
+             "measurements": [
+                 {"sensor": "C", "quantity": "theta", "label": "probe", "t": list(tm),
+                  "value": list(0.1 + 1e-4 * tm - 0.02)},
+                 {"sensor": "C", "quantity": "suction_kPa", "label": "tensiometer", "t": list(tm) + [900.0],
+                  "value": list(10 - 0.01 * tm + 0.5) + [3.0]}]}
+    out = pi.plot_sensors(scene, tmp_path, tmp_path / "sensors.png")
+    assert (tmp_path / "sensors.png").stat().st_size > 0
+    assert [m["label"] for m in out] == ["probe", "tensiometer"]
+    assert out[0]["rms"] == pytest.approx(0.02, abs=1e-12) and out[0]["mean_difference"] == pytest.approx(0.02, abs=1e-12)
+    assert out[1]["rms"] == pytest.approx(0.5, abs=1e-9) and out[1]["mean_difference"] == pytest.approx(-0.5, abs=1e-9)
+    assert out[1]["points"] == 3 and out[1]["points_outside_model_period"] == 1

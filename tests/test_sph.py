@@ -201,3 +201,7 @@ def test_interfoam_front_is_the_mass_fraction_of_the_sph(sph_build, tmp_path):
             sph = json.loads((out / "metrics.json").read_text())["front_initial"]
             foam = mass_front(np.ones(n), np.ones(n), x, direction, frac)
             assert sph == pytest.approx(foam + sgn * 0.5 * dx, abs=1e-9), (direction, frac)
+    # volume that already left the mesh counts beyond the front (as the SPH's removed particles):
+    # 2 of 102 gone, 5 % = 5.1 -> the fourth cell from the +x end; more than 5 % gone: the farthest
+    assert mass_front(np.ones(n), np.ones(n), x, "+x", 0.05, gone=2.0) == pytest.approx(x[96])
+    assert mass_front(np.ones(n), np.ones(n), x, "+x", 0.05, gone=6.0) == pytest.approx(x[99])

@@ -170,7 +170,10 @@ void Solver::remove_escaped() {
   for (size_t i = 0; i < n; ++i) {
     const bool in = f_.x[i] >= c_.domain[0] && f_.x[i] <= c_.domain[1] && f_.y[i] >= c_.domain[2] &&
                     f_.y[i] <= c_.domain[3];
-    if (!in) continue;
+    if (!in) {
+      removed_mass_ += f_.m[i];
+      continue;
+    }
     if (k != i) {
       for (auto* a : {&f_.x, &f_.y, &f_.u, &f_.v, &f_.rho, &f_.p, &f_.mu, &f_.gd, &f_.S, &f_.rho0, &f_.m, &f_.ax,
                       &f_.ay, &f_.drho, &f_.V, &f_.P, &f_.rr})
@@ -940,9 +943,12 @@ double Solver::front_at(double fraction) const {
     const double xa = sgn * f_.x[a], xb = sgn * f_.x[b];
     return xa != xb ? xa > xb : f_.id[a] < f_.id[b];
   });
-  double total = 0;
+  // mass that left the domain ran off ahead of the front (off the end of the bed): it stays
+  // counted beyond it, so the front does not jump back when a particle leaves
+  double total = removed_mass_;
   for (size_t i = 0; i < n; ++i) total += f_.m[i];
-  double beyond = 0;
+  double beyond = removed_mass_;
+  if (beyond > fraction * total) return f_.x[order[0]] + sgn * 0.5 * dx_;
   for (size_t k = 0; k < n; ++k) {
     beyond += f_.m[order[k]];
     if (beyond > fraction * total) return f_.x[order[k]] + sgn * 0.5 * dx_;

@@ -23,6 +23,18 @@ TEST(Front, MassFractionOfParticlesOnALine) {
     EXPECT_NEAR(s.front_at(0.05), 95 * dx, 1e-12);
     EXPECT_NEAR(s.front_at(0.5), 50 * dx, 1e-12);    // i = 49: 51 % beyond
   }
+  {
+    // the two particles beyond x = 98 dx leave the domain (removed at the start): their mass
+    // stays counted beyond the front: 2 gone + i = 97..94 is the first count above 5 (i = 94), the
+    // same front as with the two still there
+    cases::Built c = b;
+    c.c.has_domain = true;
+    c.c.domain[0] = -1.0; c.c.domain[1] = 98 * dx; c.c.domain[2] = -1.0; c.c.domain[3] = 1.0;
+    Solver s(c.c, c.in);
+    EXPECT_EQ(s.removed(), 2);
+    EXPECT_NEAR(s.front_at(0.05), 95 * dx, 1e-12);
+    EXPECT_NEAR(s.front_at(0.01), 98 * dx, 1e-12);  // more than 1 % gone: the farthest remaining
+  }
   b.c.front_positive_x = false;
   {
     Solver s(b.c, b.in);

@@ -36,6 +36,7 @@ rule plot_infiltration:
         sensors=report("results/{scene}/report/sensors.png", caption="../report/sensors.rst",
                        category="Infiltration"),
         front="results/{scene}/report/front_speed.json",
+        measured="results/{scene}/report/measured_vs_model.json",
     log:
         "logs/{scene}/plot_infiltration.log",
     benchmark:

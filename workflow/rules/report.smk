@@ -22,7 +22,8 @@ def report_inputs(wildcards):
         out.update(infiltration=f"results/{s}/infiltration/summary.json",
                    theta=f"results/{s}/report/theta_contours.png",
                    pore=f"results/{s}/report/pore_pressure.png",
-                   sensors=f"results/{s}/report/sensors.png")
+                   sensors=f"results/{s}/report/sensors.png",
+                   measured=f"results/{s}/report/measured_vs_model.json")
     if st["stability"] and st["infiltration"]:
         out.update(failure=f"results/{s}/stability/failure.json",
                    fs=f"results/{s}/report/fs_vs_time.png",

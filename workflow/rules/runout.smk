@@ -33,7 +33,9 @@ rule run_sph:
 rule run_interfoam:
     """interFoam cross-check for one rheology (skipped, and said so, when the scene did not fail)."""
     input:
-        "results/{scene}/runout/transition.json",
+        transition="results/{scene}/runout/transition.json",
+        scene="results/{scene}/scene.json",
+        failure="results/{scene}/stability/failure.json",
     output:
         "results/{scene}/runout/foam_{rheology}/metrics.json",
     log:
@@ -41,7 +43,8 @@ rule run_interfoam:
     benchmark:
         "benchmarks/{scene}/run_interfoam_{rheology}.tsv"
     shell:
-        "{PY} -m scripts.run_interfoam {input} {wildcards.rheology} $(dirname {output}) > {log} 2>&1" + STAGE_LINE
+        "{PY} -m scripts.run_interfoam {input.transition} {wildcards.rheology} $(dirname {output})"
+        " {input.scene} {input.failure} > {log} 2>&1" + STAGE_LINE
 
 
 rule compare_runout:

@@ -252,6 +252,25 @@ properties:
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties: {$ref: "#/$defs/point"}
 
+  measurements:
+    type: array
+    default: []
+    maxItems: 100
+    description: >
+      Measured series at a sensor, drawn over the model's in the sensors figure and compared in
+      the report (RMS over the measured times): the values inline, each with its source in the
+      label.
+    items:
+      type: object
+      additionalProperties: false
+      required: [sensor, quantity, label, t, value]
+      properties:
+        sensor: {$ref: "#/$defs/name", description: "A key of sensors."}
+        quantity: {type: string, enum: [theta, suction_kPa], description: "Volumetric water content (-) or suction (kPa; negative: pore pressure)."}
+        label: {type: string, minLength: 1, maxLength: 200, description: "What and where from (e.g. 'Park (1999) Fig. 7, digitised')."}
+        t: {type: array, minItems: 1, maxItems: 10000, items: {type: number, minimum: 0, maximum: 3.2e+8}, description: "Times (s) from the start of the model, non-decreasing."}
+        value: {type: array, minItems: 1, maxItems: 10000, items: {type: number, minimum: -1.0e+6, maximum: 1.0e+6}, description: "Measured values, one per time."}
+
   mesh:
     type: object
     additionalProperties: false

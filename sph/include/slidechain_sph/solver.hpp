@@ -130,6 +130,7 @@ class Solver {
   std::vector<double> kff_, kfw_;  // implicit viscous pair coefficients
   double t_ = 0, dt_ = 0;
   long steps_ = 0, removed_ = 0;
+  double removed_mass_ = 0;   // mass of the particles that left the domain
   WallGuard guard_;           // non-penetration of the polyline walls
   long wall_corrections_ = 0; // particles it moved back in front of the wall, all steps
   long cg_iters_total_ = 0;
