@@ -9,8 +9,10 @@ farthest particle, the spread of the deposit as
 percentiles of the particles' x, the thickest deposit,
 particles lost and the wall-guard corrections. Writes benchmarks/results/ruedlingen_sph_runout.json.
 
-Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...]
-       (default: the scene's runout.rheologies; run `make run` first)
+Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING ...]
+       (default: the scene's runout.rheologies at its particle_spacing; run `make run` first).
+       With --dx: one row per rheology and spacing, written to
+       benchmarks/results/ruedlingen_sph_spacing.json instead (issue 14's convergence study).
 """
 from __future__ import annotations
 
@@ -31,7 +33,7 @@ from scripts import run_sph, transition  # noqa: E402
 
 SRC = ROOT / "results" / "ruedlingen"
 OUT = ROOT / "benchmarks" / "results" / "ruedlingen_sph_runout.json"
-END_TIME = 40.0          # s: the transition's estimate for this mass is 34 s
+END_TIME = 40.0          # s, the scene's cap: the transition's estimate for this mass is 34 s
 PERCENTILES = (1, 5, 10, 50, 90)
 
 
@@ -42,7 +44,30 @@ def main(argv: list[str]) -> int:
     scene = json.loads((SRC / "scene.json").read_text())
     scene["stages"]["runout"] = True
     scene["runout"]["end_time"] = END_TIME
+    spacings = [float(scene["runout"]["particle_spacing"])]
+    out = OUT
+    if "--dx" in argv:
+        k = argv.index("--dx")
+        spacings = [float(v) for v in argv[k + 1:]]
+        argv = argv[:k]
+        out = OUT.with_name("ruedlingen_sph_spacing.json")
     laws = argv or list(scene["runout"]["rheologies"])
+    rows = []
+    for dx in spacings:
+        rows += study(scene, dx, laws)
+    out.write_text(json.dumps({
+        "what": "SPH runout of the Ruedlingen failed mass, per rheology"
+                + (" and particle spacing" if len(spacings) > 1 else ""),
+        "command": "python benchmarks/ruedlingen_sph_runout.py " + " ".join(sys.argv[1:]),
+        "machine": platform.node(), "date": time.strftime("%Y-%m-%d"),
+        "end_time_cap_s": END_TIME, "rows": rows}, indent=2) + "\n")
+    print(f"wrote {out}")
+    return 0
+
+
+def study(scene: dict, dx: float, laws: list[str]) -> list[dict]:
+    scene = json.loads(json.dumps(scene))
+    scene["runout"]["particle_spacing"] = dx
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
@@ -77,13 +102,7 @@ def main(argv: list[str]) -> int:
                 "peak_ke_J_per_m": m["peak_ke"], "final_ke_J_per_m": m["final_ke"],
             })
             print(json.dumps(rows[-1]), flush=True)
-    OUT.write_text(json.dumps({
-        "what": "SPH runout of the Ruedlingen failed mass, per rheology",
-        "command": "python benchmarks/ruedlingen_sph_runout.py",
-        "machine": platform.node(), "date": time.strftime("%Y-%m-%d"),
-        "end_time_cap_s": END_TIME, "rows": rows}, indent=2) + "\n")
-    print(f"wrote {OUT}")
-    return 0
+    return rows
 
 
 if __name__ == "__main__":
