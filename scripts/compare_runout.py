@@ -43,11 +43,19 @@ def sph_centroids(sph_dir: Path, metrics: dict, at: float | None = None) -> tupl
     if not frames:
         raise FileNotFoundError(f"{sph_dir / 'metrics.json'}: no frames listed (written by "
                                 "scripts/run_sph.py; rerun the SPH stage)")
-    first, last = sph_dir / frames[0], sph_dir / frames[-1]
-    if at is not None:   # the frame nearest to time ``at`` (the interFoam end of a shorter cross-check)
-        times = [float(np.asarray(meshio.read(sph_dir / f).field_data["TimeValue"]).ravel()[0]) for f in frames]
-        last = sph_dir / frames[int(np.argmin(np.abs(np.asarray(times) - at)))]
+    first = sph_dir / frames[0]
+    # the frame nearest to time ``at`` (the interFoam end of a shorter cross-check), else the last
+    last = nearest_frame(sph_dir, metrics, at) if at is not None else sph_dir / frames[-1]
     return tuple(np.asarray(meshio.read(f).points, float)[:, :2].mean(axis=0) for f in (first, last))
+
+
+def nearest_frame(sph_dir: Path, metrics: dict, at: float) -> Path:
+    """The frame of this run (``metrics["frames"]``) whose time is nearest to ``at`` (s)."""
+    from scripts.run_sph import frame_time
+
+    frames = metrics["frames"]
+    times = np.array([frame_time(sph_dir / f) for f in frames])
+    return sph_dir / frames[int(np.argmin(np.abs(times - at)))]
 
 
 def sph_profile(sph_dir: Path, metrics: dict, at: float, width: float, area: float) -> tuple[np.ndarray, np.ndarray]:
@@ -56,10 +64,7 @@ def sph_profile(sph_dir: Path, metrics: dict, at: float, width: float, area: flo
     (sum alpha V per x bin / bin width)."""
     import meshio
 
-    frames = metrics["frames"]
-    times = [float(np.asarray(meshio.read(sph_dir / f).field_data["TimeValue"]).ravel()[0]) for f in frames]
-    x = np.asarray(meshio.read(sph_dir / frames[int(np.argmin(np.abs(np.asarray(times) - at)))]).points,
-                   float)[:, 0]
+    x = np.asarray(meshio.read(nearest_frame(sph_dir, metrics, at)).points, float)[:, 0]
     edges = np.arange(np.floor(x.min() / width) * width, x.max() + 2 * width, width)
     counts, _ = np.histogram(x, edges)
     return 0.5 * (edges[1:] + edges[:-1]), counts * area / width

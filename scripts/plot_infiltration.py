@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from scripts import scene as sc
+from scripts.infiltration_post import read_csv
 from scripts.plotstyle import use
 
 RHO_W_G_KPA = 9.81  # kPa per m of head
@@ -237,10 +238,8 @@ def measured_vs_model(scene: dict, data: dict) -> list[dict]:
     return out
 
 
-def plot_sensors(scene: dict, infil: Path, out: Path) -> list[dict]:
-    """The sensors figure; returns measured_vs_model (the series it drew over the model's)."""
-    from scripts.infiltration_post import read_csv
-
+def plot_sensors(scene: dict, infil: Path, out: Path) -> None:
+    """The sensors figure, with the scene's measured series drawn over the model's."""
     plt = use()
     if not scene["sensors"]:
         fig, ax = plt.subplots(figsize=(6, 1.5))
@@ -248,7 +247,7 @@ def plot_sensors(scene: dict, infil: Path, out: Path) -> list[dict]:
         ax.text(0.5, 0.5, f"{scene['scene']['name']}: the scene has no sensors", ha="center", va="center")
         fig.savefig(out)
         plt.close(fig)
-        return []
+        return
     data = read_csv(infil / "sensors.csv")
     t_min = data["t"] / 60.0
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
@@ -289,7 +288,6 @@ def plot_sensors(scene: dict, infil: Path, out: Path) -> list[dict]:
         a2.legend(fontsize=7)
     fig.savefig(out)
     plt.close(fig)
-    return measured_vs_model(scene, data)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -303,7 +301,8 @@ def main(argv: list[str] | None = None) -> int:
     report.mkdir(parents=True, exist_ok=True)
     plot_contours(scene, infil, report / "theta_contours.png")
     plot_pore_pressure(scene, infil, report / "pore_pressure.png")
-    measured = plot_sensors(scene, infil, report / "sensors.png")
+    plot_sensors(scene, infil, report / "sensors.png")
+    measured = measured_vs_model(scene, read_csv(infil / "sensors.csv")) if scene["sensors"] else []
     (report / "measured_vs_model.json").write_text(json.dumps(measured, indent=2) + "\n")
     fs = front_speed(scene, infil)
     (report / "front_speed.json").write_text(json.dumps(fs, indent=2) + "\n")

@@ -119,17 +119,15 @@ def mass_thickness(poly: np.ndarray, terrain: np.ndarray) -> float:
     return float(np.max(top - np.interp(xs, terrain[:, 0], terrain[:, 1])))
 
 
-def outflow(case: Path, until: float | None = None) -> float:
-    """Slide volume that left through the atmosphere patch (m3 for the one-cell-deep mesh): the
-    time integral of the template's ``outflow`` function object (sum of alphaPhi0.slide over
-    the patch, every time step), to the end or to time ``until``."""
+def outflow_history(case: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(t, slide volume that left through the atmosphere patch by t) (m3 for the one-cell-deep
+    mesh): the time integral of the template's ``outflow`` function object (sum of
+    alphaPhi0.slide over the patch, every time step)."""
     dat = case / "postProcessing" / "outflow" / "0" / "surfaceFieldValue.dat"
     data = np.loadtxt(dat, comments="#", ndmin=2)
     t, q = data[:, 0], data[:, 1]
-    dv = q * np.diff(np.concatenate([[0.0], t]))
-    if until is not None:
-        dv = dv[t <= until * (1 + 1e-9)]
-    return float(np.sum(dv))
+    return t, np.cumsum(q * np.diff(np.concatenate([[0.0], t])))
+
 
 
 def inputs(transition: Path, scene: Path | None, failure: Path | None) -> tuple[Path, Path]:
@@ -261,10 +259,12 @@ def run(transition: Path, rheology: str, outdir: Path, scene: Path | None = None
     V = foam_io.read_internal_field(case / "0" / "V", len(C))
     depth = info["cell_size_m"]                     # the 2D mesh is one cell deep: per metre = / depth
     rows = []
+    t_out, v_out = outflow_history(case)
     for name in ["0"] + fc.time_dirs(case):
         a = foam_io.read_internal_field(case / name / "alpha.slide", len(V))
         U = (foam_io.read_internal_field(case / name / "U", len(V)) if name != "0" else np.zeros((len(V), 3)))
-        gone = outflow(case, float(name)) if info["front_mass_fraction"] > 0 and name != "0" else 0.0
+        k = int(np.searchsorted(t_out, float(name) * (1 + 1e-9), side="right"))
+        gone = float(v_out[k - 1]) if k > 0 else 0.0
         front = mass_front(a, V, C[:, 0], info["front_direction"], info["front_mass_fraction"], gone)
         ke = float(np.sum(0.5 * info["rho_slide"] * a * np.sum(U ** 2, axis=1) * V)) / depth
         av = a * V
@@ -273,7 +273,7 @@ def run(transition: Path, rheology: str, outdir: Path, scene: Path | None = None
                      "centroid_x": float(np.sum(av * C[:, 0]) / np.sum(av)),
                      "centroid_y": float(np.sum(av * C[:, 1]) / np.sum(av))})
     vol0, vol1 = rows[0]["volume_m2"], rows[-1]["volume_m2"]
-    vol_out = outflow(case) / depth          # left through the top or the open ends (m2)
+    vol_out = (float(v_out[-1]) if len(v_out) else 0.0) / depth   # left through the top or the open ends (m2)
     dvol = (vol1 + vol_out - vol0) / vol0
     if not abs(dvol) <= VOLUME_TOLERANCE:
         raise fc.FoamError(f"slide volume balance off by {100 * dvol:.2f} % (initial {vol0:.6g}, final "

@@ -307,7 +307,6 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
         "end_time_cap_s": float(ro["end_time"]),
         "interfoam_end_time_s": float(ro.get("interfoam_end_time") or 0.0) or end_time,
         "stop": {"ke_fraction": STOP_KE_FRACTION, "hold_time": STOP_HOLD_TIME},
-        "front_mass_fraction": FRONT_MASS_FRACTION,
     }
     (outdir / "transition.json").write_text(json.dumps(rec, indent=2) + "\n")
     return rec

@@ -405,20 +405,26 @@ def test_invented_water_guard_fails_the_run(freefem, tmp_path):
     assert not (tmp_path / "out" / "summary.json").exists()
 
 
+def _sand_over_stone(rain_end: float, end: float, psi0: float) -> dict:
+    """Sand (0.5 m) over 5 cm crushed stone, free-drainage base, rain 0.5 K_s of the sand until
+    ``rain_end``, uniform initial head ``psi0``, fields at ``end``."""
+    return {"materials": {"sand": {"hydraulic": PARK_SAND}, "stone": {"hydraulic": STONE}},
+            "section": {"layers": [{"name": "layer_0", "material": "stone", "bottom": 0.0},
+                                   {"name": "layer_1", "material": "sand", "bottom": 0.05}]},
+            "boundaries": column_boundaries(2, {"type": "free_drainage"}, {"type": "rainfall"}),
+            "rainfall": [{"start": 0.0, "end": rain_end, "intensity": 0.5 * PARK_SAND["K_s"]}],
+            "initial": {"type": "pressure_head", "value": psi0},
+            "time": {"end": end, "output_times": [end]}, "sensors": {},
+            "infiltration": {"dt_initial": 0.1, "dt_min": 1e-4, "dt_max": 60.0}}
+
+
 def test_compiled_system_matches_freefem_varf(freefem, tmp_path):
     """The compiled assembly + CHOLMOD (freefem/plugins/RichardsP1.cpp, the default) against the
     FreeFEM varf assembly + UMFPACK path (-rich.linear varf), an independent assembly and solver:
     sand over crushed stone (two materials, K_s ratio 1000) on an unstructured mesh, rain then
     drainage. Same steps and iterations, heads within 1e-9 m, storages within 1e-12 relative."""
     tags = layered_rectangle(tmp_path / "mesh.msh", 0.2, [0.0, 0.05, 0.55], [0.01, 0.02], structured=False)
-    scene = {"materials": {"sand": {"hydraulic": PARK_SAND}, "stone": {"hydraulic": STONE}},
-             "section": {"layers": [{"name": "layer_0", "material": "stone", "bottom": 0.0},
-                                    {"name": "layer_1", "material": "sand", "bottom": 0.05}]},
-             "boundaries": column_boundaries(2, {"type": "free_drainage"}, {"type": "rainfall"}),
-             "rainfall": [{"start": 0.0, "end": 900.0, "intensity": 0.5 * PARK_SAND["K_s"]}],
-             "initial": {"type": "pressure_head", "value": -0.3},
-             "time": {"end": 1800.0, "output_times": [1800.0]}, "sensors": {},
-             "infiltration": {"dt_initial": 0.1, "dt_min": 1e-4, "dt_max": 60.0}}
+    scene = _sand_over_stone(rain_end=900.0, end=1800.0, psi0=-0.3)
     write_freefem_input(scene, tags, tmp_path / "input.txt")
     res = {}
     for lin in ("cholmod", "varf"):
@@ -451,14 +457,7 @@ def test_hard_contrast(freefem, tmp_path):
     """Sand (0.5 m) over 5 cm crushed stone (K_s ratio 1000), rain 0.5 K_s for 30 min then
     drainage through the free-drainage base: theta bounded, mass closes, the stone passes water."""
     tags = layered_rectangle(tmp_path / "mesh.msh", 0.01, [0.0, 0.05, 0.55], [0.005, 0.01], nx=1)
-    scene = {"materials": {"sand": {"hydraulic": PARK_SAND}, "stone": {"hydraulic": STONE}},
-             "section": {"layers": [{"name": "layer_0", "material": "stone", "bottom": 0.0},
-                                    {"name": "layer_1", "material": "sand", "bottom": 0.05}]},
-             "boundaries": column_boundaries(2, {"type": "free_drainage"}, {"type": "rainfall"}),
-             "rainfall": [{"start": 0.0, "end": 1800.0, "intensity": 0.5 * PARK_SAND["K_s"]}],
-             "initial": {"type": "pressure_head", "value": -0.02},
-             "time": {"end": 3600.0, "output_times": [3600.0]}, "sensors": {},
-             "infiltration": {"dt_initial": 0.1, "dt_min": 1e-4, "dt_max": 60.0}}
+    scene = _sand_over_stone(rain_end=1800.0, end=3600.0, psi0=-0.02)
     summary, out = solve_ok(tmp_path, scene, tags)
     check_physical(out, summary, 3600.0, [PARK_SAND, STONE])
     print(f"contrast: drainage {summary['drainage']:.4g} m2, min dt {summary['dt_min_used']} s, "
