@@ -2,9 +2,9 @@
 # `make run CONFIG=FILE` / `make dry CONFIG=FILE` run another scene. CONFIG and JOBS reach the
 # recipes only through the environment (SLIDECHAIN_SCENE_FILE, SLIDECHAIN_JOBS), taken verbatim
 # ($(value ...): no make expansion) and always quoted, so no file name is ever parsed by a shell;
-# the Snakefile reads the scene with scripts/scene.py (plain YAML), never with Snakemake's loader.
+# the Snakefile reads the scene with slidechain/core/scene.py (plain YAML), never with Snakemake's loader.
 # `make run` after any interruption continues: a lock that no running Snakemake holds is removed
-# (scripts/resume.py) and --rerun-incomplete redoes the jobs the interruption left unfinished.
+# (slidechain/core/resume.py) and --rerun-incomplete redoes the jobs the interruption left unfinished.
 SHELL := /bin/bash
 include tools.env
 export $(shell sed -n 's/^\([A-Z_][A-Z0-9_]*\)=.*/\1/p' tools.env)
@@ -21,13 +21,13 @@ unexport CONFIG JOBS
 
 .PHONY: setup run test dry clean
 setup:
-	@bash scripts/setup.sh
+	@bash tools/setup.sh
 
 run: setup
 	@[[ "$$SLIDECHAIN_JOBS" =~ ^[1-9][0-9]*$$ ]] || { echo "make: JOBS = '$$SLIDECHAIN_JOBS': must be a positive integer" >&2; exit 2; }
-	@"$(VENV)/python" -m scripts.resume
+	@"$(VENV)/python" -m slidechain resume
 	"$(VENV)/snakemake" --cores "$$SLIDECHAIN_JOBS" --rerun-incomplete
-	@"$(VENV)/python" -m scripts.report --headline
+	@"$(VENV)/python" -m slidechain headline
 
 test: setup
 	"$(VENV)/python" -m pytest -q tests

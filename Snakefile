@@ -11,11 +11,11 @@ from snakemake.utils import min_version, validate
 min_version("9.0")
 
 sys.path.insert(0, workflow.basedir)
-from scripts import integrity as ig  # noqa: E402
-from scripts import scene as sc  # noqa: E402
-from scripts.toolenv import apply_env  # noqa: E402
+from slidechain.core import integrity as ig  # noqa: E402
+from slidechain.core import scene as sc  # noqa: E402
+from slidechain.core.tools import apply_env  # noqa: E402
 
-# The scene file is read by scripts/scene.py only (plain safe YAML), then checked, and Snakemake
+# The scene file is read by slidechain/core/scene.py only (plain safe YAML), then checked, and Snakemake
 # gets the checked result as `config`. Snakemake's own loader (--configfile, the configfile
 # directive) reads YAML through YTE, where `__use_yte__: true` makes `?expr` values run as Python
 # before any check, so the workflow names its scene with `--config scene_file=FILE` (make run
@@ -35,7 +35,7 @@ validate(config, "workflow/schemas/scene.schema.yaml")
 SCENE = config["scene"]["name"]
 SCENES[SCENE] = config
 # A sweep (scene key `sweep`) runs one variant scene per value, <scene>_s1, _s2, ... (the base
-# scene itself is not run), and gathers them in results/<scene>/sweep/ (scripts/sweep.py).
+# scene itself is not run), and gathers them in results/<scene>/sweep/ (slidechain/report/sweep.py).
 try:
     SWEEP = sc.expand_sweep(dict(config), SCENE_FILE)
 except sc.SceneError as exc:
@@ -45,7 +45,7 @@ SCENES.update(SWEEP)
 # Before Snakemake plans: results/, logs/, benchmarks/ must be writable (one line if not), and a
 # recorded file that no longer matches its record (a truncated mesh.msh or fields_<t>.vtu) is
 # removed with the output that records it, so the step that wrote it is redone
-# (scripts/integrity.py).
+# (slidechain/core/integrity.py).
 # (workflow.dryrun is known only once Snakemake executes; its output settings know it already)
 DRY_RUN = bool(workflow.dryrun or getattr(workflow.output_settings, "dryrun", False))
 try:

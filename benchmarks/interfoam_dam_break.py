@@ -60,8 +60,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from scripts import foam_case as fc  # noqa: E402  (run_tool: log per tool, FoamError on failure/NaN; time_dirs)
-from scripts.toolenv import apply_env  # noqa: E402
+from slidechain.runout.interfoam import case as fc  # noqa: E402  (run_tool: log per tool, FoamError on failure/NaN; time_dirs)
+from slidechain.core.tools import apply_env  # noqa: E402
 
 import sph_dam_break as sph  # noqa: E402  (write_dam_break, run_case: the SPH benchmark's own case)
 

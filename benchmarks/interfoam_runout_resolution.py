@@ -1,6 +1,6 @@
 """interFoam cross-check: cell size against wall time and against the SPH run of the same mass.
 
-Not a test (no assertion on time). Runs scripts/run_interfoam.py on the wet test slope's failed
+Not a test (no assertion on time). Runs slidechain/runout/interfoam/run.py on the wet test slope's failed
 mass (results/wet_slope/runout, from `snakemake -j2 --config scene_file=tests/data/wet_slope.yaml`) at
 several cell sizes (runout.interfoam_cell_size through a copy of the scene), and records cells,
 steps, wall time, the volume balance and the differences to the SPH run (0.05 m particles) that
@@ -25,8 +25,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from scripts import compare_runout, run_interfoam  # noqa: E402
-from scripts.toolenv import apply_env  # noqa: E402
+from slidechain.runout import compare as compare_runout
+from slidechain.runout.interfoam import run as run_interfoam  # noqa: E402
+from slidechain.core.tools import apply_env  # noqa: E402
 
 OUT = ROOT / "benchmarks" / "results"
 LAW = "saturation_power_law"

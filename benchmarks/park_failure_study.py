@@ -4,7 +4,7 @@ The seed paper reports F_S < 1 at t = 325 min for Park's slope (c' = 0, phi' = 3
 K_s = 1.3e-4 m/s, 30 mm/h rain, a free-draining 5 cm crushed-stone layer, "maximum saturation
 about 99.5 %", i.e. no water table). This script runs the real infiltration stage (gmsh +
 FreeFEM, through the workflow) for variants of the Park scene and evaluates the Bishop
-simplified F (scripts/bishop.py, on the same unit weights and effective pore pressures as the
+simplified F (slidechain/stability/bishop.py, on the same unit weights and effective pore pressures as the
 SSR) every 20 minutes of rain:
 
 - slope angle beta (the paper gives no geometry): 32 deg (default), 40, 44;
@@ -36,10 +36,10 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from scripts import scene as sc  # noqa: E402
-from scripts import stability as st  # noqa: E402
-from scripts import stability_input as si  # noqa: E402
-from scripts.fs_time import Snapshots  # noqa: E402
+from slidechain.core import scene as sc  # noqa: E402
+from slidechain.stability import ssr as st  # noqa: E402
+from slidechain.stability import input as si  # noqa: E402
+from slidechain.stability.fs_time import Snapshots  # noqa: E402
 
 OUT = ROOT / "benchmarks" / "results"
 # name: (beta deg, suction_stress, drain condition)

@@ -28,8 +28,8 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from richards_helpers import TRACY, layered_rectangle, p1_l2_error, tracy_psi, tracy_top_profile  # noqa: E402
-from scripts.infiltration_input import write_freefem_input  # noqa: E402
-from scripts.infiltration_post import read_nodal_csv, read_summary, run_richards  # noqa: E402
+from slidechain.infiltration.input import write_freefem_input  # noqa: E402
+from slidechain.infiltration.richards import read_nodal_csv, read_summary, run_richards  # noqa: E402
 
 CELIA_MAT = {"model": "van_genuchten", "K_s": 9.22e-5, "theta_s": 0.368, "theta_r": 0.102,
              "alpha": 3.35, "n": 2.0, "l": 0.5}
@@ -115,9 +115,9 @@ def park_case(d: Path) -> dict:
     """The Park scene's infiltration as the workflow runs it (its mesh, its snapshot times)."""
     import copy
 
-    from scripts import mesh as mesh_stage
-    from scripts import scene as sc
-    from scripts.infiltration_run import snapshot_times
+    from slidechain.mesh import slope as mesh_stage
+    from slidechain.core import scene as sc
+    from slidechain.infiltration.solve import snapshot_times
 
     if not (d / "mesh" / "mesh.msh").exists():
         scene = sc.load_scene(park_scene_file())

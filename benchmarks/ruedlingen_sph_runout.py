@@ -32,7 +32,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from scripts import run_sph, transition  # noqa: E402
+from slidechain.runout import sph as run_sph
+from slidechain.runout import transition  # noqa: E402
 
 SRC = ROOT / "results" / "ruedlingen"
 OUT = ROOT / "benchmarks" / "results" / "ruedlingen_sph_runout.json"
@@ -77,7 +78,7 @@ def study(scene: dict, key: str, value: float, laws: list[str]) -> list[dict]:
         work = Path(tmp)
         (work / "scene.json").write_text(json.dumps(scene))
         shutil.copytree(SRC / "stability", work / "stability")
-        transition.main([str(work / "scene.json"), str(work / "stability"), str(work / "runout")])
+        transition.build(scene, work / "stability", work / "runout")
         rec = json.loads((work / "runout" / "transition.json").read_text())
         for law in laws:
             t0 = time.perf_counter()

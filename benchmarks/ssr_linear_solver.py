@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from scripts import toolenv  # noqa: E402
+from slidechain.core import tools as toolenv  # noqa: E402
 
 toolenv.apply_env()
 
@@ -37,7 +37,7 @@ OUT = ROOT / "benchmarks" / "results"
 
 
 PLUGIN = {"superlu": 'load "SuperLu"', "mumps": 'load "MUMPS_seq"', "umfpack": "", "skyline": "",
-          "umfpacknr": 'load "UMFPACKNR"'}   # UMFPACKNR: freefem/plugins, built by scripts/setup.sh
+          "umfpacknr": 'load "UMFPACKNR"'}   # UMFPACKNR: freefem/plugins, built by tools/setup.sh
 
 
 def run(solver: str) -> dict:

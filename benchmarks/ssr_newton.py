@@ -30,8 +30,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from scripts import stability as st  # noqa: E402
-from scripts import stability_input as si  # noqa: E402
+from slidechain.stability import ssr as st  # noqa: E402
+from slidechain.stability import input as si  # noqa: E402
 
 REF = json.loads((ROOT / "tests" / "data" / "ssr_references.json").read_text())
 # the meshes and per-case numerics of tests/test_ssr.py
@@ -91,8 +91,8 @@ def verification(tmp: Path, quick: bool) -> list[dict]:
 
 
 def park(tmp: Path) -> dict:
-    from scripts import mesh as mh
-    from scripts import scene as sc
+    from slidechain.mesh import slope as mh
+    from slidechain.core import scene as sc
 
     scene = sc.load_scene(ROOT / "config" / "scenes" / "park.yaml")
     md = tmp / "park" / "mesh"

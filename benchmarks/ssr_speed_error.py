@@ -16,7 +16,7 @@ Usage: python benchmarks/ssr_speed_error.py [--predict W] [h ...]   (default h: 
 (results/park/mesh, ``snakemake -j1 results/park/mesh/mesh.msh``), dry and with synthetic
 hydrostatic fields from water tables at y = WT (m; default -0.3 -0.2 -0.1 0.0 0.05 0.1 0.13,
 below the toe at 0.15 m; van Genuchten theta, chi = S_e) as an F_S(t)-like sequence of 8 F_S,
-each through scripts.stability.analyse (Bishop start, as fs_time runs it). Writes
+each through slidechain.stability.ssr.analyse (Bishop start, as fs_time runs it). Writes
 ``ssr_park_sequence.{csv,json}``.
 """
 from __future__ import annotations
@@ -32,8 +32,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from scripts import bishop as bp  # noqa: E402
-from scripts import stability as st  # noqa: E402
+from slidechain.stability import bishop as bp  # noqa: E402
+from slidechain.stability import ssr as st  # noqa: E402
 
 CASE = "griffiths_lane_ex1"
 
@@ -41,8 +41,8 @@ CASE = "griffiths_lane_ex1"
 def park_sequence(tables: list[float]) -> int:
     import numpy as np
     import meshio
-    from scripts import scene as sc
-    from scripts import stability_input as si
+    from slidechain.core import scene as sc
+    from slidechain.stability import input as si
 
     scene = sc.load_scene(ROOT / "config" / "scenes" / "park.yaml")
     md = ROOT / "results" / "park" / "mesh"

@@ -12,7 +12,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from scripts.toolenv import apply_env  # noqa: E402
+from slidechain.core.tools import apply_env  # noqa: E402
 
 apply_env()
 IN_CI = os.environ.get("CI", "").lower() == "true"
@@ -42,10 +42,10 @@ DATA = ROOT / "tests" / "data"
 def wet_run(tmp_path_factory):
     import csv
 
-    from scripts import fs_time
-    from scripts import infiltration_run as ir
-    from scripts import mesh as mh
-    from scripts import scene as sc
+    from slidechain.stability import fs_time
+    from slidechain.infiltration import solve as ir
+    from slidechain.mesh import slope as mh
+    from slidechain.core import scene as sc
 
     require("FreeFem++-nw")
     d = tmp_path_factory.mktemp("wet")
@@ -60,7 +60,8 @@ def wet_run(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def runout(wet_run):
-    from scripts import run_sph, transition
+    from slidechain.runout import sph as run_sph
+    from slidechain.runout import transition
 
     scene, d, res, _ = wet_run
     if res["status"] != "failed":
@@ -79,8 +80,9 @@ def runout(wet_run):
 def foam_runout(runout):
     import json
 
-    from scripts import compare_runout, run_interfoam
-    from scripts import foam_case as fc
+    from slidechain.runout import compare as compare_runout
+    from slidechain.runout.interfoam import run as run_interfoam
+    from slidechain.runout.interfoam import case as fc
 
     require("interFoam")
     if not fc.LIBRARY.exists():

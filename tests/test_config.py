@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from scripts import scene as sc
+from slidechain.core import scene as sc
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT = ROOT / "config" / "config.yaml"   # the default scene (Ruedlingen)
@@ -157,7 +157,7 @@ def test_bad_scene_is_rejected_with_a_clear_message(case, tmp_path):
 def test_cli_reports_without_traceback(tmp_path):
     p = tmp_path / "bad.yaml"
     p.write_text(yaml.safe_dump(_bad_scene(BAD[1][1])))
-    r = subprocess.run([sys.executable, "-m", "scripts.scene", str(p)], cwd=ROOT,
+    r = subprocess.run([sys.executable, "-m", "slidechain", "check_scene", str(p)], cwd=ROOT,
                        capture_output=True, text=True)
     assert r.returncode == 1
     assert "Traceback" not in r.stderr

@@ -1,4 +1,4 @@
-"""Failure surface and failed mass from the SSR mechanism (scripts/failure_surface.py).
+"""Failure surface and failed mass from the SSR mechanism (slidechain/stability/failure_surface.py).
 
 The rule (the ridge of incremental shear strain, traced by dynamic programming over columns) is
 checked on synthetic mechanisms (a rigid rotation of a circle's interior must give that circle),
@@ -9,7 +9,7 @@ slab parallel to the face), a soil layer on a strong base with a perched water t
 surface runs along the contact). The steep_bedrock storm variant that gave the lens is checked
 on its stored mechanism (tests/data/steep_storm_mechanism.npz): one surface, and a mass the
 transition accepts. The S and pore-pressure statistics equal hand-computed values for linear
-fields. Meshes: scripts.stability.build_section_mesh.
+fields. Meshes: slidechain.stability.ssr.build_section_mesh.
 Run time on 2 shared cores: ~35 s (FreeFEM SSR ~4 + 3 + 9 s, Bishop search ~8 s, meshes ~4 s).
 """
 from __future__ import annotations
@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from scripts import bishop as bp
-from scripts import failure_surface as fsu
-from scripts import stability as st
+from slidechain.stability import bishop as bp
+from slidechain.stability import failure_surface as fsu
+from slidechain.stability import ssr as st
 
 REF = json.loads((Path(__file__).parent / "data" / "ssr_references.json").read_text())
 EX1 = REF["griffiths_lane_ex1"]["scene"]
@@ -308,7 +308,7 @@ def test_perched_water_table_surface_runs_along_the_contact(freefem, tmp_path):
     (measured 0.03 m below at the lowest): it runs in the wet soil along the contact, not through the intact
     base (38 deg, 100 kPa), and breaks out through the soil near the toe."""
     import meshio
-    from scripts import stability_input as si
+    from slidechain.stability import input as si
 
     scene = perched_scene()
     surface = np.array(scene["section"]["surface"], float)
@@ -352,8 +352,8 @@ def test_steep_storm_mechanism_gives_one_surface_the_transition_accepts(tmp_path
     ridge rule gives one surface with no fold (exact: x monotone), from a scarp at (4.73, 3.35) to
     the toe (3.07, 2.06), area 0.69 m2, max vertical depth 0.89 m (asserted: area 0.5-0.9 m2,
     depth <= the 1.5 m soil layer), and transition.build accepts it."""
-    from scripts import scene as sc
-    from scripts import transition as tr
+    from slidechain.core import scene as sc
+    from slidechain.runout import transition as tr
 
     data = np.load(Path(__file__).parent / "data" / "steep_storm_mechanism.npz")
     scene = sc.load_scene(Path(__file__).parent.parent / "config" / "scenes" / "steep_bedrock.yaml")

@@ -1,4 +1,4 @@
-"""The F_S(t) schedule (scripts/fs_schedule.py) against analytic F_S(t) curves: the crossing
+"""The F_S(t) schedule (slidechain/stability/schedule.py) against analytic F_S(t) curves: the crossing
 is found within the time tolerance, never early, with far fewer analyses than a scan at the
 tolerance, and unchanged states are not recomputed."""
 from __future__ import annotations
@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scripts.fs_schedule import schedule
+from slidechain.stability.schedule import schedule
 
 
 def linear_drop(t_cross, t_rain=10800.0, fs0=1.3):

@@ -19,9 +19,9 @@ import meshio
 import numpy as np
 import pytest
 
-from scripts import fs_time
-from scripts import infiltration_run as ir
-from scripts import scene as sc
+from slidechain.stability import fs_time
+from slidechain.infiltration import solve as ir
+from slidechain.core import scene as sc
 
 DATA = Path(__file__).parent / "data"
 
@@ -146,11 +146,11 @@ def test_failure_time_contract(wet_run):
     assert res["criterion"]["max_iterations"] == scene["stability"]["max_iterations"]
 
 
-# ---- transition and propagation of the failed mass (scripts/transition.py, scripts/run_sph.py)
+# ---- transition and propagation of the failed mass (slidechain/runout/transition.py, slidechain/runout/sph.py)
 
 
 def test_transition_carries_the_failed_mass_and_its_saturation(runout):
-    from scripts import transition
+    from slidechain.runout import transition
 
     scene, d, rec, _ = runout
     failure = json.loads((d / "stability" / "failure.json").read_text())
@@ -182,7 +182,7 @@ def test_transition_carries_the_failed_mass_and_its_saturation(runout):
 
 def test_sph_runout_stops_by_kinetic_energy_on_the_bed(runout):
     """The SPH run of the failed mass ends with a deposit: stopped by the kinetic-energy
-    criterion (KE below 1 % of its peak for 0.5 s, scripts/transition.py), not by the end time,
+    criterion (KE below 1 % of its peak for 0.5 s, slidechain/runout/transition.py), not by the end time,
     with the front short of the bed's end and nothing lost; the front travels no further than a
     frictionless block could in that time (its slope distance 0.5 g sin(beta) t^2 bounds the
     horizontal travel too), and the final KE is below 1 % of the peak."""
@@ -200,7 +200,7 @@ def test_sph_runout_stops_by_kinetic_energy_on_the_bed(runout):
         assert 0.0 < m["runout"] <= bound, (law, m["runout"], bound)
 
 
-# ---- interFoam cross-check of the same failed mass (scripts/run_interfoam.py) and the report
+# ---- interFoam cross-check of the same failed mass (slidechain/runout/interfoam/run.py) and the report
 
 
 def test_interfoam_conserves_the_slide_and_moves_it_downslope(foam_runout):
@@ -246,7 +246,8 @@ def test_sph_and_interfoam_agree_on_the_same_failed_mass(foam_runout):
 
 
 def test_runout_cross_check_is_skipped_when_the_scene_did_not_fail(tmp_path):
-    from scripts import compare_runout, run_interfoam
+    from slidechain.runout import compare as compare_runout
+    from slidechain.runout.interfoam import run as run_interfoam
 
     ro = tmp_path / "runout"
     ro.mkdir()
@@ -269,7 +270,8 @@ def test_runout_cross_check_is_skipped_when_the_scene_did_not_fail(tmp_path):
 def test_runout_stages_clear_an_earlier_runs_files(tmp_path):
     """An earlier run's frames and series must not survive into this run's folder (the SPH
     frames were read as sorted(frames/*.vtu)[-1] from a folder never cleared)."""
-    from scripts import run_interfoam, run_sph
+    from slidechain.runout.interfoam import run as run_interfoam
+    from slidechain.runout import sph as run_sph
 
     ro = tmp_path / "runout"
     ro.mkdir()
@@ -287,7 +289,7 @@ def test_runout_stages_clear_an_earlier_runs_files(tmp_path):
 
 
 def test_sph_centroids_come_from_the_frames_of_this_run(tmp_path):
-    from scripts import compare_runout
+    from slidechain.runout import compare as compare_runout
 
     (tmp_path / "frames").mkdir()
     for k, x in ((0, 1.0), (1, 2.0), (9, 50.0)):     # frame 9: left over from a longer run
@@ -303,7 +305,7 @@ def test_sph_centroids_come_from_the_frames_of_this_run(tmp_path):
 
 
 def test_interfoam_names_a_rheology_without_a_case_before_running(tmp_path):
-    from scripts import run_interfoam
+    from slidechain.runout.interfoam import run as run_interfoam
 
     (tmp_path / "transition.json").write_text(json.dumps({"status": "ok", "cases": {"bingham_biviscous": "c.json"}}))
     with pytest.raises(ValueError, match="no case for rheology 'mu_i'"):
@@ -316,7 +318,7 @@ def test_transition_refuses_a_slip_surface_that_folds_back(tmp_path):
     """A failed polygon whose top is not the ground surface (a lens under soil that moves less,
     as found on a steep toe under a storm) would give an overhanging post-failure terrain: the
     transition must stop with the measured fold, before any particle or case is written."""
-    from scripts import transition
+    from slidechain.runout import transition
 
     assert transition.fold_back(np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 1.0]])) == 0.0
     lens = np.array([[3.5, 2.39], [4.44, 2.49], [4.4, 2.2], [3.1, 2.1]])   # upper exit -> back to the toe

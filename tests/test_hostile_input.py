@@ -1,11 +1,11 @@
 """Hostile and broken scene files (issue 17): each is a small mutation of config/scenes/park.yaml (or a
-broken file) that must be refused by scripts/scene.py, the first and only reader of a scene,
+broken file) that must be refused by slidechain/core/scene.py, the first and only reader of a scene,
 with exit status != 0 and exactly one line on stderr naming the file and the key, no traceback,
 nothing written under results/, in well under 2 s. Also: no code runs from a scene file (YTE)
 or from a CONFIG path, under the real `make dry` and the real `snakemake` entry.
 
-Most cases call the checker's entry in-process (`scripts.scene.main`: the same code as
-`python -m scripts.scene FILE`, milliseconds each); the injection and file-level cases also go
+Most cases call the checker's entry in-process (`slidechain.core.scene.main`: the same code as
+`python -m slidechain check_scene FILE`, milliseconds each); the injection and file-level cases also go
 through `make dry` / `snakemake -n` as a user types them (about a second each)."""
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from scripts import scene as sc
+from slidechain.core import scene as sc
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT = ROOT / "config" / "scenes" / "park.yaml"   # the mutations edit the Park scene
@@ -69,7 +69,7 @@ def nothing_written_under_results():
 def _refused_in_one_line(path: Path, key: str, capsys, words: str | None = None) -> str:
     """Run the checker's entry on PATH; assert status 1, one stderr line naming file and key."""
     t0 = time.perf_counter()
-    status = sc.main([str(path)])
+    status = sc.check_scene([path])
     elapsed = time.perf_counter() - t0
     err = capsys.readouterr().err
     lines = err.splitlines()

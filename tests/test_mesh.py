@@ -15,8 +15,8 @@ import meshio
 import numpy as np
 import pytest
 
-from scripts import mesh as mh
-from scripts import scene as sc
+from slidechain.mesh import slope as mh
+from slidechain.core import scene as sc
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = {p.stem if p.parent.name == "scenes" else "config": p for p in sc.scene_files()}

@@ -1,6 +1,6 @@
 """OpenFOAM cross-check model: the compiled viscosity library `slidechainRheology` inside a real
 interFoam run gives, cell by cell, the apparent viscosity of the Python reference
-scripts/rheology.py (the one rheology definition, also used by the SPH solver).
+slidechain/runout/rheology.py (the one rheology definition, also used by the SPH solver).
 
 Method: a column-collapse case runs with a fixed time step, writing every step. interFoam
 updates the viscosity (mixture.correct()) at the start of step N from U and p of step N-1, so
@@ -15,9 +15,9 @@ import subprocess
 import numpy as np
 import pytest
 
-from scripts import foam_case as fc
-from scripts import foam_io
-from scripts import rheology
+from slidechain.runout.interfoam import case as fc
+from slidechain.runout.interfoam import io as foam_io
+from slidechain.runout import rheology
 from tests.conftest import IN_CI, require
 
 RHO = 2000.0

@@ -27,8 +27,8 @@ def test_slurm_profile_dry_run_plans_the_chain():
 
 
 def test_rules_that_run_two_processes_declare_threads():
-    """solve_ssr runs two SSR processes (scripts/fs_time.WORKERS), run_sph two OpenMP threads."""
-    from scripts import fs_time
+    """solve_ssr runs two SSR processes (slidechain/stability/fs_time.WORKERS), run_sph two OpenMP threads."""
+    from slidechain.stability import fs_time
 
     text = {p.name: p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk")}
     for smk, rule in (("stability.smk", "solve_ssr"), ("runout.smk", "run_sph")):

@@ -1,4 +1,4 @@
-"""Progress lines on the terminal (scripts/progress.py): the infiltration stage of the wet test
+"""Progress lines on the terminal (slidechain/core/progress.py): the infiltration stage of the wet test
 slope run under a pseudo-terminal (util-linux `script`) shows its time reached against the end
 time while the stage's own log keeps the solver's output; without a terminal nothing is written."""
 from __future__ import annotations
@@ -26,8 +26,8 @@ def _env(**extra) -> dict:
 
 @pytest.fixture(scope="module")
 def prepared(tmp_path_factory, freefem_module):
-    from scripts import mesh as mh
-    from scripts import scene as sc
+    from slidechain.mesh import slope as mh
+    from slidechain.core import scene as sc
 
     d = tmp_path_factory.mktemp("progress")
     scene = sc.load_scene(DATA / "wet_slope.yaml")
@@ -45,7 +45,7 @@ def freefem_module():
 
 
 def _stage(d: Path, out: str) -> list[str]:
-    return [sys.executable, "-m", "scripts.infiltration_run", str(d / "scene.json"), str(d / "mesh"), str(d / out)]
+    return [sys.executable, "-m", "slidechain", "solve_richards", str(d / "scene.json"), str(d / "mesh"), str(d / out)]
 
 
 def test_progress_lines_on_a_terminal(prepared, tmp_path):

@@ -1,4 +1,4 @@
-"""The scene report (scripts/report.py): built from the wet test slope's chain (the session
+"""The scene report (slidechain/report/summary.py): built from the wet test slope's chain (the session
 fixture of tests/conftest.py, shared with tests/test_fs_time.py: no second chain run) it states
 the failure time, the F_S minimum and the runout of each rheology and solver, each equal to the
 number in the file it came from; the HTML page is self-contained; a scene that did not fail says
@@ -13,14 +13,14 @@ import re
 import numpy as np
 import pytest
 
-from scripts import report as rp
+from slidechain.report import summary as rp
 
 VERSIONS = {"FreeFEM": "test"}   # tool_versions() is checked once, on its own
 
 
 @pytest.fixture(scope="module")
 def wet_report(foam_runout, tmp_path_factory):
-    from scripts import plot_slip
+    from slidechain.stability import plot_slip
 
     scene, d, _, _, _, _ = foam_runout
     scene = copy.deepcopy(scene)
@@ -121,7 +121,7 @@ def _stable_results(tmp_path, scene):
 
 
 def test_a_scene_that_did_not_fail_says_so_first(tmp_path):
-    from scripts import scene as sc
+    from slidechain.core import scene as sc
 
     scene = sc.load_scene(sc.ROOT / "tests" / "data" / "wet_slope.yaml")
     scene["stability"]["reported_failures"] = [{"label": "Park 2020", "time": 8400.0}]
@@ -154,7 +154,8 @@ def test_tool_versions_name_every_tool():
 
 
 def test_pvd_collections_list_each_file_with_its_time(tmp_path):
-    from scripts import pvd, run_sph
+    from slidechain.core import pvd
+    from slidechain.runout import sph as run_sph
 
     f = tmp_path / "frames" / "frame_00003.vtu"
     f.parent.mkdir()
@@ -173,7 +174,7 @@ def test_measured_series_are_drawn_and_compared_at_their_sensor(tmp_path):
     sensors.csv), by hand: model theta = 0.1 + 1e-4 t and suction = 10 - 0.01 t; the
     'measurements' are the model + 0.02 and - 0.5 kPa, one point after the modelled period
     (counted, not compared)."""
-    from scripts import plot_infiltration as pi
+    from slidechain.infiltration import plot as pi
 
     t = np.linspace(0.0, 600.0, 7)
     with open(tmp_path / "sensors.csv", "w") as fh:

@@ -29,7 +29,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from scripts.infiltration_post import freefem_available
+from slidechain.infiltration.richards import freefem_available
 
 ROOT = Path(__file__).resolve().parent.parent
 NAME = "resume_slope"
@@ -50,7 +50,7 @@ def work(tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("resume")
     for name in ("Snakefile", "Makefile", "tools.env", "matplotlibrc", "requirements.txt"):
         shutil.copy2(ROOT / name, d / name)
-    for name in ("scripts", "workflow", "freefem", "openfoam_case"):
+    for name in ("slidechain", "tools", "workflow", "freefem", "openfoam_case"):
         shutil.copytree(ROOT / name, d / name, ignore=shutil.ignore_patterns("__pycache__"))
     (d / "config").mkdir()
     shutil.copy2(ROOT / "config" / "config.yaml", d / "config" / "config.yaml")
@@ -125,15 +125,15 @@ def _numbers(r: Path) -> dict:
 
 def _uninterrupted(work: Path) -> dict:
     """The reference: the two stages run once each, by the commands the rules run."""
-    from scripts import scene as sc
+    from slidechain.core import scene as sc
 
     ref = work / "reference"
     scene = sc.load_scene(work / "scene.yaml")
     ref.mkdir()
     (ref / "scene.json").write_text(json.dumps(scene, indent=2, sort_keys=True) + "\n")
     py = str(work / ".venv" / "bin" / "python")
-    for args in (["scripts.mesh", "scene.yaml", "reference/mesh"],
-                 ["scripts.infiltration_run", "reference/scene.json", "reference/mesh",
+    for args in (["slidechain.mesh.slope", "scene.yaml", "reference/mesh"],
+                 ["slidechain.infiltration.solve", "reference/scene.json", "reference/mesh",
                   "reference/infiltration"]):
         subprocess.run([py, "-m", *args], cwd=work, env=_env(), check=True, capture_output=True)
     return _numbers(ref)
@@ -233,17 +233,17 @@ def test_full_disk_is_one_line(stage, size, work, tmp_path):
     """A real ENOSPC: the stage writes its folder on a tmpfs that fills up."""
     if shutil.which("unshare") is None:
         pytest.skip("unshare (util-linux) missing")
-    from scripts import scene as sc
+    from slidechain.core import scene as sc
 
     py = str(work / ".venv" / "bin" / "python")
     mesh = tmp_path / "mesh"
     if stage == "mesh":
-        cmd = [py, "-m", "scripts.mesh", str(work / "scene.yaml"), str(tmp_path / "full" / "mesh")]
+        cmd = [py, "-m", "slidechain", "mesh_slope", str(work / "scene.yaml"), str(tmp_path / "full" / "mesh")]
     else:
-        subprocess.run([py, "-m", "scripts.mesh", str(work / "scene.yaml"), str(mesh)], cwd=work,
+        subprocess.run([py, "-m", "slidechain", "mesh_slope", str(work / "scene.yaml"), str(mesh)], cwd=work,
                        env=_env(), check=True, capture_output=True)
         (tmp_path / "scene.json").write_text(json.dumps(sc.load_scene(work / "scene.yaml")))
-        cmd = [py, "-m", "scripts.infiltration_run", str(tmp_path / "scene.json"), str(mesh),
+        cmd = [py, "-m", "slidechain", "solve_richards", str(tmp_path / "scene.json"), str(mesh),
                str(tmp_path / "full" / "infiltration")]
     r = _on_full_disk(tmp_path / "full", size, cmd, work)
     if r.returncode == 99:
@@ -256,7 +256,7 @@ def test_full_disk_is_one_line(stage, size, work, tmp_path):
 
 
 def test_a_lock_of_a_live_snakemake_is_left_alone(tmp_path):
-    from scripts import resume
+    from slidechain.core import resume
 
     locks = tmp_path / ".snakemake" / "locks"
     locks.mkdir(parents=True)
@@ -290,7 +290,7 @@ def test_a_killed_fs_scan_redoes_only_the_unfinished_ssr(wet_run, tmp_path):
     scene, d, res, rows = wet_run
     (tmp_path / "scene.json").write_text(json.dumps(scene))
     out = tmp_path / "stability"
-    cmd = [sys.executable, "-m", "scripts.fs_time", str(tmp_path / "scene.json"), str(d / "mesh"),
+    cmd = [sys.executable, "-m", "slidechain", "solve_ssr", str(tmp_path / "scene.json"), str(d / "mesh"),
            str(d / "infiltration"), str(out)]
     proc = subprocess.Popen(cmd, cwd=ROOT, env=_env(), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)

@@ -1,4 +1,4 @@
-"""Tests of the infiltration stage: freefem/richards.edp, scripts/infiltration_input.py.
+"""Tests of the infiltration stage: freefem/richards.edp, slidechain/infiltration/input.py.
 
 Verification against published references (tolerances and sources in tests/data/richards_*):
 Celia et al. (1990) column, Tracy (2006) exact 2D solution, a two-layer series-flow check of
@@ -23,8 +23,8 @@ sys.path.insert(0, str(HERE))
 
 from richards_helpers import (TRACY, layered_rectangle, p1_l2_error, polygon_mesh,  # noqa: E402
                               tracy_psi, tracy_top_profile)
-from scripts.infiltration_input import psi_from_theta, write_freefem_input  # noqa: E402
-from scripts.infiltration_post import (freefem_available, read_csv, read_nodal_csv,  # noqa: E402
+from slidechain.infiltration.input import psi_from_theta, write_freefem_input  # noqa: E402
+from slidechain.infiltration.richards import (freefem_available, read_csv, read_nodal_csv,  # noqa: E402
                                        read_summary, run_richards)
 
 MASS_TOL = 1e-6          # cumulative relative mass-balance error (issue 3, point 3)

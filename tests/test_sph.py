@@ -1,4 +1,4 @@
-"""SPH stage (sph/, C++): the ctest suite, the C++ rheology against scripts/rheology.py, the
+"""SPH stage (sph/, C++): the ctest suite, the C++ rheology against slidechain/runout/rheology.py, the
 CLI's determinism and its error messages.
 
 - ctest: kernel, neighbour search, hydrostatic tank, Poiseuille (Newtonian, Bingham), dam break,
@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 from conftest import IN_CI, ROOT, require
-from scripts import rheology as rh
+from slidechain.runout import rheology as rh
 
 BUILD = ROOT / "build" / "sph"
 BINARY = BUILD / "slidechain-sph"
@@ -183,7 +183,7 @@ def test_interfoam_front_is_the_mass_fraction_of_the_sph(sph_build, tmp_path):
     front_mass_fraction of the mass lies. The interFoam version (alpha V of the cells) against
     the SPH solver itself on the same line of equal masses (cells of width dx centred on the
     particles; the SPH adds dx/2 along the travel direction): x_i = (i + 1/2) dx, 100 of them."""
-    from scripts.run_interfoam import mass_front
+    from slidechain.runout.interfoam.run import mass_front
 
     dx, n = 0.1, 100
     x = (np.arange(n) + 0.5) * dx

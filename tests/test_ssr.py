@@ -1,8 +1,8 @@
 """Stability stage: FreeFEM strength reduction (freefem/ssr.edp) and the Bishop cross-check
-(scripts/bishop.py) against tests/data/ssr_references.json (sources and tolerances there).
+(slidechain/stability/bishop.py) against tests/data/ssr_references.json (sources and tolerances there).
 
 FreeFEM tests skip when FreeFem++-nw is missing and fail under CI=true (conftest.require).
-Meshes are made here with scripts.stability.build_section_mesh (the mesh stage at a given size).
+Meshes are made here with slidechain.stability.ssr.build_section_mesh (the mesh stage at a given size).
 Run time on 2 shared cores: about 3 minutes (each SSR F_S 2-10 s on meshes of 300-800 nodes; the
 Newton tests about 2-3 minutes: the Example 1 search 35-40 s, each single trial 3-40 s).
 """
@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from scripts import bishop as bp
-from scripts import stability as st
-from scripts import stability_input as si
+from slidechain.stability import bishop as bp
+from slidechain.stability import ssr as st
+from slidechain.stability import input as si
 
 DATA = Path(__file__).parent / "data" / "ssr_references.json"
 REF = json.loads(DATA.read_text())
@@ -332,8 +332,8 @@ def park_wet_input(tmp: Path) -> Path:
     """The Park scene's mesh (tmp/mesh) and the SSR input of its wet state at t = 13886 s (the
     stored field of tests/data/park_wet_field_t13886.txt.gz, described below)."""
     import gzip
-    from scripts import mesh as mh
-    from scripts import scene as sc
+    from slidechain.mesh import slope as mh
+    from slidechain.core import scene as sc
     scene = sc.load_scene(Path(__file__).parent.parent / "config" / "scenes" / "park.yaml")
     mh.build(scene, tmp / "mesh")
     field = tmp / "field.txt"

@@ -1,4 +1,4 @@
-"""Parameter sweeps (scene key `sweep`, scripts/scene.py: expand_sweep, rule sweep_report):
+"""Parameter sweeps (scene key `sweep`, slidechain/core/scene.py: expand_sweep, rule sweep_report):
 the variants are real scenes checked like any file, bad sweeps are refused in one line, and the
 workflow plans one chain per value (a dry run through the real Snakemake)."""
 from __future__ import annotations
@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from scripts import scene as sc
-from scripts import sweep as swp
+from slidechain.core import scene as sc
+from slidechain.report import sweep as swp
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data"

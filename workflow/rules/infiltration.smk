@@ -20,7 +20,7 @@ rule solve_richards:
     benchmark:
         "benchmarks/{scene}/solve_richards.tsv"
     shell:
-        "{PY} -m scripts.infiltration_run {input.scene} $(dirname {input.msh})"
+        "{PY} -m slidechain solve_richards {input.scene} $(dirname {input.msh})"
         " $(dirname {output.summary}) > {log} 2>&1" + STAGE_LINE
 
 
@@ -47,5 +47,5 @@ rule plot_infiltration:
     benchmark:
         "benchmarks/{scene}/plot_infiltration.tsv"
     shell:
-        "{PY} -m scripts.plot_infiltration {input.scene} $(dirname {input.summary})"
+        "{PY} -m slidechain plot_infiltration {input.scene} $(dirname {input.summary})"
         " $(dirname {output.contours}) > {log} 2>&1"

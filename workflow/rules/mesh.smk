@@ -13,7 +13,7 @@ rule mesh_slope:
     benchmark:
         "benchmarks/{scene}/mesh_slope.tsv"
     shell:
-        "{PY} -m scripts.mesh {input} $(dirname {output.msh}) > {log} 2>&1" + STAGE_LINE
+        "{PY} -m slidechain mesh_slope {input} $(dirname {output.msh}) > {log} 2>&1" + STAGE_LINE
 
 
 rule plot_mesh:
@@ -28,4 +28,4 @@ rule plot_mesh:
     benchmark:
         "benchmarks/{scene}/plot_mesh.tsv"
     shell:
-        "{PY} -m scripts.plot_mesh {input.scene} $(dirname {input.summary}) {output} > {log} 2>&1"
+        "{PY} -m slidechain plot_mesh {input.scene} $(dirname {input.summary}) {output} > {log} 2>&1"

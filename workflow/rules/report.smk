@@ -1,9 +1,9 @@
 # The run as a user reads it: the slip surface at the F_S minimum, the SPH runout figures and
-# one summary page per scene (scripts/report.py). Figures are declared with report() so that
+# one summary page per scene (slidechain/report/summary.py). Figures are declared with report() so that
 # `snakemake --report FILE.html` gathers them with their captions (workflow/report/*.rst).
 
 
-from scripts.report import VERIFICATION_FILES  # noqa: E402  (the stored SPH verification the report quotes)
+from slidechain.report.summary import VERIFICATION_FILES  # noqa: E402  (the stored SPH verification the report quotes)
 
 
 def scene_source(wildcards):
@@ -84,7 +84,7 @@ rule plot_slip_surface:
     benchmark:
         "benchmarks/{scene}/plot_slip_surface.tsv"
     shell:
-        "{PY} -m scripts.plot_slip {input.scene} $(dirname {input.failure}) {output} > {log} 2>&1"
+        "{PY} -m slidechain plot_slip_surface {input.scene} $(dirname {input.failure}) {output} > {log} 2>&1"
 
 
 rule plot_runout:
@@ -107,13 +107,13 @@ rule plot_runout:
     benchmark:
         "benchmarks/{scene}/plot_runout.tsv"
     shell:
-        "{PY} -m scripts.plot_runout {input.scene} $(dirname {input.failure})"
+        "{PY} -m slidechain plot_runout {input.scene} $(dirname {input.failure})"
         " $(dirname {input.transition}) $(dirname {output.series}) > {log} 2>&1"
 
 
 rule write_report:
     """One page per scene: summary.md (its first table is what `make run` prints), a
-    self-contained summary.html and summary.json (scripts/report.py)."""
+    self-contained summary.html and summary.json (slidechain/report/summary.py)."""
     input:
         unpack(report_inputs),
     output:
@@ -126,5 +126,5 @@ rule write_report:
     benchmark:
         "benchmarks/{scene}/write_report.tsv"
     shell:
-        "{PY} -m scripts.report {input.scene} {input.source:q} results/{wildcards.scene}"
+        "{PY} -m slidechain write_report {input.scene} {input.source:q} results/{wildcards.scene}"
         " $(dirname {output.md}) {input.bench} > {log} 2>&1" + STAGE_LINE

@@ -14,7 +14,7 @@ rule prepare_runout:
     benchmark:
         "benchmarks/{scene}/prepare_runout.tsv"
     shell:
-        "{PY} -m scripts.transition {input.scene} $(dirname {input.failure})"
+        "{PY} -m slidechain prepare_runout {input.scene} $(dirname {input.failure})"
         " $(dirname {output.transition}) > {log} 2>&1" + STAGE_LINE
 
 
@@ -34,7 +34,7 @@ rule run_sph:
     benchmark:
         "benchmarks/{scene}/run_sph_{rheology}.tsv"
     shell:
-        "{PY} -m scripts.run_sph {input.transition} {wildcards.rheology} {output} > {log} 2>&1" + STAGE_LINE
+        "{PY} -m slidechain run_sph {input.transition} {wildcards.rheology} {output} > {log} 2>&1" + STAGE_LINE
 
 
 rule run_interfoam:
@@ -52,7 +52,7 @@ rule run_interfoam:
     benchmark:
         "benchmarks/{scene}/run_interfoam_{rheology}.tsv"
     shell:
-        "{PY} -m scripts.run_interfoam {input.transition} {wildcards.rheology} {output}"
+        "{PY} -m slidechain run_interfoam {input.transition} {wildcards.rheology} {output}"
         " {input.scene} {input.failure} > {log} 2>&1" + STAGE_LINE
 
 
@@ -77,5 +77,5 @@ rule compare_runout:
     benchmark:
         "benchmarks/{scene}/compare_runout.tsv"
     shell:
-        "{PY} -m scripts.compare_runout $(dirname {input.transition})"
+        "{PY} -m slidechain compare_runout $(dirname {input.transition})"
         " $(dirname {output.json}) > {log} 2>&1" + STAGE_LINE

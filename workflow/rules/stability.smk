@@ -12,7 +12,7 @@ rule solve_ssr_dry:
     benchmark:
         "benchmarks/{scene}/solve_ssr_dry.tsv"
     shell:
-        "{PY} -m scripts.stability {input.scene} $(dirname {input.msh})"
+        "{PY} -m slidechain solve_ssr_dry {input.scene} $(dirname {input.msh})"
         " {output} > {log} 2>&1" + STAGE_LINE
 
 
@@ -34,12 +34,12 @@ rule solve_ssr:
         ssr=directory("results/{scene}/stability/ssr"),
     log:
         "logs/{scene}/solve_ssr.log",
-    # two SSR processes at a time (scripts/fs_time.WORKERS)
+    # two SSR processes at a time (slidechain/stability/fs_time.WORKERS)
     threads: 2
     benchmark:
         "benchmarks/{scene}/solve_ssr.tsv"
     shell:
-        "{PY} -m scripts.fs_time {input.scene} $(dirname {input.msh})"
+        "{PY} -m slidechain solve_ssr {input.scene} $(dirname {input.msh})"
         " $(dirname {input.infiltration}) $(dirname {output.fs}) > {log} 2>&1" + STAGE_LINE
 
 
@@ -58,5 +58,5 @@ rule plot_stability:
     benchmark:
         "benchmarks/{scene}/plot_stability.tsv"
     shell:
-        "{PY} -m scripts.plot_stability {input.scene} $(dirname {input.failure})"
+        "{PY} -m slidechain plot_stability {input.scene} $(dirname {input.failure})"
         " $(dirname {output.fs}) > {log} 2>&1"

@@ -1,4 +1,4 @@
-# A parameter sweep over the scene (scene key `sweep`, scripts/scene.py: expand_sweep): every
+# A parameter sweep over the scene (scene key `sweep`, slidechain/core/scene.py: expand_sweep): every
 # variant runs its own chain; this rule gathers their reports.
 
 
@@ -22,8 +22,5 @@ rule sweep_report:
         sweep=lambda wc: json.dumps(SCENES[wc.scene]["sweep"]),
     log:
         "logs/{scene}/sweep_report.log",
-    run:
-        from scripts import sweep as swp
-
-        rows = swp.write(json.loads(params.sweep), [Path(p) for p in input], Path(output.json).parent)
-        print(f"[sweep_report {wildcards.scene}] {len(rows)} variants: results/{wildcards.scene}/sweep/sweep.png")
+    shell:
+        "{PY} -m slidechain sweep_report {params.sweep:q} $(dirname {output.json}) {input} > {log} 2>&1" + STAGE_LINE

@@ -6,7 +6,7 @@ description: >
   SI units throughout (m, s, Pa, kg/m3, m/s); angles in degrees. Coordinates: x horizontal,
   y vertical UP (elevation). Keys without a default are required. Cross-key rules (materials
   defined, polylines, sensors inside, every boundary piece covered) are checked in
-  scripts/scene.py after this schema.
+  slidechain/core/scene.py after this schema.
 type: object
 additionalProperties: false
 required: [scene, section, boundaries, materials, time]
@@ -375,7 +375,7 @@ properties:
       bingham_viscosity: {type: number, exclusiveMinimum: 0, default: 1.0, description: "Bingham plastic viscosity mu_B (Pa s).", maximum: 1.0e+8}
       bingham_M: {type: number, minimum: 1, default: 1.0e+4, description: "Bi-viscous factor M (eq. 17).", maximum: 1.0e+8}
       viscosity_cap: {type: number, exclusiveMinimum: 0, default: 1.0e+3, description: "Upper bound of the apparent viscosity (Pa s).", maximum: 1.0e+9}
-      interfoam: {type: boolean, default: true, description: "Also run the OpenFOAM interFoam cross-check of each rheology (scripts/run_interfoam.py) and the SPH-against-interFoam comparison report."}
+      interfoam: {type: boolean, default: true, description: "Also run the OpenFOAM interFoam cross-check of each rheology (slidechain/runout/interfoam/run.py) and the SPH-against-interFoam comparison report."}
       frame_interval: {type: number, minimum: 0, maximum: 1.0e+5, default: 0.25, description: "Interval between SPH frames (s, frames/frame_NNNNN.vtu and frames.pvd); 0: the first and the last frame only."}
       interfoam_cell_size: {type: number, minimum: 0, maximum: 100, default: 0, description: "interFoam cell size (m); 0: the SPH particle_spacing."}
       interfoam_end_time: {type: number, minimum: 0, maximum: 1.0e+5, default: 0, description: "interFoam end time (s); 0: the SPH case's end time. Shorter: the cross-check covers the sliding phase only and the report compares the SPH at that time."}
@@ -385,7 +385,7 @@ properties:
     additionalProperties: false
     default: {}
     description: >
-      Work the scene asks for, estimated before anything runs (scripts/scene.py, docs/scene.md
+      Work the scene asks for, estimated before anything runs (slidechain/core/scene.py, docs/scene.md
       "Limits"): triangles, minimum infiltration steps, field files, strength-reduction runs,
       SPH particles and interFoam cells. A scene above a bound is refused with the estimate and
       the bound (the bounds are about a day of the 2-core machine the costs were measured on).
@@ -400,7 +400,7 @@ properties:
     additionalProperties: false
     required: [key, values]
     description: >
-      A parameter study over this scene (scripts/scene.py: expand_sweep): one variant scene per
+      A parameter study over this scene (slidechain/core/scene.py: expand_sweep): one variant scene per
       value, named <scene>_s1, <scene>_s2, ... (results/<scene>_sN/), each checked like any scene
       and run through the whole chain; results/<scene>/sweep/sweep.{json,csv,png} gather the
       failure time, the F_S minimum and the runout per rheology against the swept value. The base

@@ -1,1 +1,0 @@
-"""slidechain Python glue: one importable module per stage, nothing runs at import."""

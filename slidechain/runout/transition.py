@@ -1,0 +1,323 @@
+"""Transition stage: the failed mass becomes an SPH case that carries its saturation.
+
+Inputs: ``scene.json``; ``stability/failure.json`` (slip polyline, failed polygon, status) and
+the ``failed_mass.vtu`` it names (``failed_mass_vtu``, in the failing time's ``ssr/<t>/``: the
+failed triangles with point data S at the failure time).
+Outputs (into ``runout/``): ``transition.json`` and the folder ``transition/`` (the rule's
+``directory()`` output; empty when the scene did not fail) with the files below, which
+``transition.json`` names relative to ``runout/`` (``particles_file``, ``terrain_file``, ``cases``):
+- ``particles.csv``: x, y, S on a square lattice of spacing ``runout.particle_spacing`` inside
+  the failed polygon; S is the P1 interpolant of the infiltration field at failure. Lattice
+  points closer than dx/2 to the slip surface are dropped (the SPH walls need that gap; 7 % of
+  the area on Ruedlingen at dx 0.15 m), so N dx^2 falls short of the polygon's area A. The
+  particles carry the whole failed mass: the SPH case scales every density by
+  ``mass_scale`` = A / (N dx^2) and every stress-like rheology coefficient (rho_p, p_min,
+  mu_max, mu_B, tau_y, mu) by the same factor. The SPH equations of motion per unit mass are
+  invariant under that scaling (pressure, EOS and every law's stress scale with it; the
+  inertial number I = gd d_p / sqrt(sigma / rho_p) does not change), so the motion is that of the
+  lattice body while the mass and the kinetic energy are those of the polygon (A x eq. 16).
+  ``transition.json`` reports both the area ratio and the scale.
+- ``terrain.csv``: the post-failure ground: the ground surface with the failed mass removed,
+  i.e. the surface up to the lower exit, the slip surface, the surface beyond the upper exit;
+  ordered so that the material lies on the left of travel (the SPH convention); extended
+  horizontally beyond the section's downslope end to the travel bound below when the section is
+  shorter (``bed_end_x``).
+- Travel bound and end time (CHOICE): the mass's centroid cannot travel further horizontally
+  than its drop height to the lowest terrain point downslope over a minimal friction
+  coefficient, L = H / MU_MIN (energy line; MU_MIN = 0.1, below the Heim ratio H/L of ~0.2-0.6
+  of small debris slides); the bed reaches L + the mass's half-length beyond the centroid. The
+  end time is T = min(runout.end_time, END_FACTOR x L_path / sqrt(2 g H)), L_path the path
+  length (H and L), END_FACTOR = 4: the time to cover the bound at a quarter of the frictionless
+  speed from the drop height. Propagation stops earlier by the kinetic-energy criterion
+  (``stop``: KE below STOP_KE_FRACTION = 1 % of its peak for STOP_HOLD_TIME = 0.5 s;
+  the SPH's own ``stop`` block); slidechain/runout/sph.py extends the bed and the end time when a run
+  ends otherwise.
+- ``case_<rheology>.json`` for each rheology of ``runout.rheologies``: bulk density per
+  particle from eq. 16 (rho_b = (1 - kappa) rho_p + kappa S rho_w, grain properties of the
+  failed layer's material), the rheology coefficients (Table 1 law: d_p, rho_p; Bingham eq. 17:
+  tau_y, mu_B, M), the viscosity cap, the Navier slip length l_s at the bed, the front
+  direction (downslope), and a domain of the section widened by its own width on each side
+  (material leaving it is removed and counted by the solver).
+- ``transition.json``: particle count, mean S of the particles against the failed mass's,
+  ``lattice_area_ratio`` (N dx^2 / A), ``mass_scale``, the mass (A x eq. 16 through the
+  particles), material, ``drop_height_m``, ``travel_bound_m``, ``bed_end_x``, ``end_time_s``.
+A scene whose stability stage found no failure writes ``transition.json`` with
+``"status": "no_failure"`` and no case: propagation is skipped.
+
+Entry: ``python -m slidechain prepare_runout SCENE_JSON STABILITY_DIR OUTDIR``.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from slidechain.core import scene as sc
+
+RHO_WATER = 1000.0
+# CHOICEs of the stop and of the bed (module docstring)
+MU_MIN = 0.1             # minimal friction coefficient of the energy line (travel bound H / MU_MIN)
+END_FACTOR = 4.0         # end time = END_FACTOR x path / sqrt(2 g H)
+STOP_KE_FRACTION = 0.01  # stop when KE < 1 % of its peak ...
+STOP_HOLD_TIME = 0.5     # ... for 0.5 s
+# The front (and so the runout) of both solvers: the position beyond which 1 % of the mass lies.
+# The farthest particle is not a deposit: on the Ruedlingen mass (saturation law) a few isolated
+# particles glide ~300 m beyond the start while half of the mass lies within 23 m of the slope
+# foot and 10 % beyond 140 m (2026-12-16, benchmarks/results/ruedlingen_sph_runout.json); the
+# farthest particle is still reported.
+FRONT_MASS_FRACTION = 0.01
+G = 9.81
+# rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
+SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
+P_MIN_DEFAULT = 10.0     # the SPH's and the OpenFOAM library's pressure floor (Pa)
+
+
+def inside_polygon(poly: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Even-odd rule: True for the points inside the closed polygon."""
+    x, y = pts[:, 0], pts[:, 1]
+    inside = np.zeros(len(pts), bool)
+    xj, yj = poly[-1]
+    for xi, yi in poly:
+        cross = ((yi > y) != (yj > y))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xc = (xj - xi) * (y - yi) / (yj - yi) + xi
+        inside ^= cross & (x < xc)
+        xj, yj = xi, yi
+    return inside
+
+
+def distance_to_polyline(line: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Euclidean distance of each point to a polyline."""
+    d = np.full(len(pts), np.inf)
+    for a, b in zip(line[:-1], line[1:]):
+        ab = b - a
+        t = np.clip(((pts - a) @ ab) / max(ab @ ab, 1e-300), 0.0, 1.0)
+        d = np.minimum(d, np.linalg.norm(pts - (a + t[:, None] * ab), axis=1))
+    return d
+
+
+def lattice(poly: np.ndarray, slip: np.ndarray, dx: float) -> tuple[np.ndarray, float]:
+    """Lattice points inside the polygon at least dx/2 from the slip surface; fraction kept."""
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    xs = np.arange(np.floor(lo[0] / dx), np.ceil(hi[0] / dx)) * dx + 0.5 * dx
+    ys = np.arange(np.floor(lo[1] / dx), np.ceil(hi[1] / dx)) * dx + 0.5 * dx
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    pts = pts[inside_polygon(poly, pts)]
+    keep = distance_to_polyline(slip, pts) >= 0.5 * dx
+    return pts[keep], float(keep.mean()) if len(keep) else 0.0
+
+
+def fold_back(line: np.ndarray) -> float:
+    """How far a polyline walked with increasing x turns back: the largest drop of x below the
+    largest x reached before it (m); 0 for a graph y(x)."""
+    x = line[:, 0] if line[0, 0] <= line[-1, 0] else line[::-1, 0]
+    return float(np.max(np.maximum.accumulate(x) - x))
+
+
+def post_failure_terrain(surface: np.ndarray, slip: np.ndarray) -> np.ndarray:
+    """Ground surface with the failed mass removed, left to right (material on the left of
+    travel for a surface walked with increasing x, as the SPH walls expect)."""
+    a, b = slip[0], slip[-1]
+    s = slip if a[0] <= b[0] else slip[::-1]
+    x0, x1 = s[0][0], s[-1][0]
+    left = surface[surface[:, 0] < x0 - 1e-9]
+    right = surface[surface[:, 0] > x1 + 1e-9]
+    return np.vstack([left, s, right])
+
+
+def sample_S(failed_mass_vtu: Path, pts: np.ndarray) -> np.ndarray:
+    """P1 interpolation of S from the failed-mass triangles (nearest vertex where outside)."""
+    import matplotlib.tri as mtri
+    import meshio
+
+    m = meshio.read(failed_mass_vtu)
+    tri = m.get_cells_type("triangle")
+    S = np.asarray(m.point_data["S"], float).reshape(-1)
+    t = mtri.Triangulation(m.points[:, 0], m.points[:, 1], tri)
+    vals = np.ma.filled(mtri.LinearTriInterpolator(t, S)(pts[:, 0], pts[:, 1]), np.nan)
+    miss = ~np.isfinite(vals)
+    if miss.any():
+        used = np.unique(tri)
+        d = np.linalg.norm(pts[miss, None, :] - m.points[None, used, :2], axis=2)
+        vals[miss] = S[used[np.argmin(d, axis=1)]]
+    return np.clip(vals, 0.0, 1.0)
+
+
+def rheology_coeffs(law: str, runout: dict, grain: dict) -> dict:
+    c = {"mu_max": runout["viscosity_cap"]}
+    if law in ("saturation_power_law", "mu_i"):
+        c.update(d_p=grain["diameter"], rho_p=grain["particle_density"], p_min=P_MIN_DEFAULT)
+    if law == "bingham_biviscous":
+        c.update(mu_B=runout["bingham_viscosity"], tau_y=runout["bingham_yield_stress"],
+                 M=runout["bingham_M"])
+    if law == "newtonian":
+        c.update(mu=runout["bingham_viscosity"])
+    return c
+
+
+def scale_coeffs(coeffs: dict, scale: float) -> dict:
+    """The rheology coefficients with every stress or density multiplied by ``scale``."""
+    return {k: (v * scale if k in SCALED_COEFFS else v) for k, v in coeffs.items()}
+
+
+def extend_bed(terrain: np.ndarray, downslope: str, bed_end_x: float) -> np.ndarray:
+    """The terrain with a horizontal bed from its downslope end to ``bed_end_x`` (unchanged
+    when it already reaches that far)."""
+    t = terrain.copy()
+    if downslope == "-x" and bed_end_x < t[0, 0]:
+        if t[0, 1] == t[1, 1]:          # a horizontal end segment is lengthened (no collinear vertex)
+            t[0, 0] = bed_end_x
+            return t
+        return np.vstack([[bed_end_x, t[0, 1]], t])
+    if downslope == "+x" and bed_end_x > t[-1, 0]:
+        if t[-1, 1] == t[-2, 1]:
+            t[-1, 0] = bed_end_x
+            return t
+        return np.vstack([t, [bed_end_x, t[-1, 1]]])
+    return t
+
+
+def travel_bound(poly: np.ndarray, pts: np.ndarray, terrain: np.ndarray, downslope: str) -> dict:
+    """Drop height H of the centroid to the lowest terrain point downslope, the energy-line
+    bound of the centroid's horizontal travel L = H / MU_MIN, the bed end and the end time
+    (module docstring)."""
+    c = pts.mean(axis=0)   # the centroid of the particles (of the mass)
+    sign = -1.0 if downslope == "-x" else 1.0
+    down = terrain[sign * (terrain[:, 0] - c[0]) >= 0]
+    H = max(float(c[1] - down[:, 1].min()), 1e-3)
+    L = H / MU_MIN
+    half = 0.5 * float(poly[:, 0].max() - poly[:, 0].min())
+    bed_end = float(c[0] + sign * (L + half))
+    T = END_FACTOR * float(np.hypot(H, L)) / np.sqrt(2 * G * H)
+    return {"drop_height_m": H, "travel_bound_m": L, "bed_end_x": bed_end, "end_time_estimate_s": T}
+
+
+def frame_interval(runout: dict) -> float:
+    """SPH frame interval: runout.frame_interval, adjusted to land on runout.interfoam_end_time
+    when that is set (compare_runout takes the SPH frame at the interFoam end time)."""
+    fi = float(runout.get("frame_interval", 0.0))
+    ie = float(runout.get("interfoam_end_time") or 0.0)
+    if ie <= 0.0:
+        return fi
+    if fi <= 0.0:
+        return ie
+    return ie / max(1, round(ie / fi))
+
+
+CASE_DIR = "transition"   # the particles, terrain and SPH cases, inside the output folder
+
+
+def build(scene: dict, stability: Path, outdir: Path) -> dict:
+    outdir.mkdir(parents=True, exist_ok=True)
+    cdir = outdir / CASE_DIR
+    shutil.rmtree(cdir, ignore_errors=True)
+    cdir.mkdir()
+    failure = json.loads((stability / "failure.json").read_text())
+    if failure.get("status") != "failed":
+        rec = {"status": "no_failure", "message": failure.get("message", "no failure"),
+               "stability_status": failure.get("status")}
+        (outdir / "transition.json").write_text(json.dumps(rec, indent=2) + "\n")
+        return rec
+    ro = scene["runout"]
+    dx = ro["particle_spacing"]
+    poly = np.asarray(failure["failed_polygon"], float)
+    slip = np.asarray(failure["slip_polyline"], float)
+    fold = fold_back(slip)
+    if fold > dx:
+        raise ValueError(
+            f"the slip polyline of {stability / 'failure.json'} folds back by {fold:.3f} m in x "
+            f"(more than runout.particle_spacing = {dx} m): the failed polygon is a lens whose top "
+            "is not the ground surface, so the post-failure terrain would overhang (the stability "
+            "stage's ridge rule cannot give one: a failure.json from elsewhere?); propagation needs a slip "
+            "surface that is a graph y(x) between its exits (docs/stability.md, failure surface)")
+    pts, kept = lattice(poly, slip, dx)
+    if len(pts) < 10:
+        raise ValueError(f"the failed mass holds {len(pts)} particles at runout.particle_spacing "
+                         f"= {dx} m: choose a smaller spacing")
+    S = sample_S(stability / failure["failed_mass_vtu"], pts)
+    cx, cy = poly.mean(axis=0)
+    layer = sc.layer_at(scene, cx, cy)
+    if layer is None:
+        layer = 0
+    mat_name = scene["section"]["layers"][layer]["material"]
+    grain = scene["materials"][mat_name].get("grain") or {
+        "particle_density": 2650.0, "porosity": 0.4, "diameter": 5.0e-4}
+    with open(cdir / "particles.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["x", "y", "S"])
+        for (x, y), s in zip(pts, S):
+            w.writerow([f"{x:.6f}", f"{y:.6f}", f"{s:.6f}"])
+    downslope = "-x" if slip[-1][0] < slip[0][0] else "+x"  # slip runs upper -> lower exit
+    terrain = post_failure_terrain(np.asarray(scene["section"]["surface"], float), slip)
+    bound = travel_bound(poly, pts, terrain, downslope)
+    terrain = extend_bed(terrain, downslope, bound["bed_end_x"])
+    end_time = min(float(ro["end_time"]), bound["end_time_estimate_s"])
+    area = float(abs(sc.polygon_area([tuple(p) for p in poly])))
+    scale = area / (len(pts) * dx * dx)
+    with open(cdir / "terrain.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["x", "y"])
+        for x, y in terrain:
+            w.writerow([f"{x:.6f}", f"{y:.6f}"])
+    sec = scene["section"]
+    width = sec["x_right"] - sec["x_left"]
+    ys = [p[1] for p in sec["surface"]] + [p[1] for p in sec["layers"][-1]["bottom"]]
+    x_lo, x_hi = min(sec["x_left"], float(terrain[:, 0].min())), max(sec["x_right"], float(terrain[:, 0].max()))
+    cases = {}
+    for law in ro["rheologies"]:
+        case = {
+            "dx": dx,
+            "end_time": end_time,
+            "particles": "particles.csv",
+            "rheology": law,
+            "rheology_coeffs": scale_coeffs(rheology_coeffs(law, ro, grain), scale),
+            "density": {"model": "bulk_eq16", "rho_p": grain["particle_density"] * scale,
+                        "rho_water": RHO_WATER * scale, "porosity": grain["porosity"]},
+            "stop": {"ke_fraction": STOP_KE_FRACTION, "hold_time": STOP_HOLD_TIME, "min_time": 0.0},
+            # the failed mass is a remoulded, cohesionless soil: it carries no tension. Without the
+            # cut-off the stretching sheet builds -0.1 to -1 MPa of acoustic tension (Ruedlingen,
+            # 2026-12-16), which pulls particles into the bed and, with the wall guard, blew up.
+            "tension_cutoff": True,
+            "walls": {"boundary": "navier_slip", "slip_length": ro["slip_length"],
+                      "terrain": "terrain.csv"},
+            "output": {"front_direction": downslope, "frame_interval": frame_interval(ro),
+                       "front_mass_fraction": FRONT_MASS_FRACTION},
+            "domain": [x_lo - width, x_hi + width,
+                       min(ys) - 0.5 * width, max(ys) + 0.5 * width],
+        }
+        name = f"case_{law}.json"
+        (cdir / name).write_text(json.dumps(case, indent=2) + "\n")
+        cases[law] = f"{CASE_DIR}/{name}"
+    porosity, rho_p = grain["porosity"], grain["particle_density"]
+    rho_b = (1 - porosity) * rho_p + porosity * S * RHO_WATER
+    rec = {
+        "status": "ok",
+        "particles": int(len(pts)),
+        "dx": dx,
+        "lattice_fraction_kept": kept,
+        "mass_kg_per_m": float(np.sum(rho_b) * dx * dx * scale),
+        "polygon_area_m2": area,
+        "particle_area_m2": float(len(pts) * dx * dx),
+        "lattice_area_ratio": float(len(pts) * dx * dx / area),
+        "mass_scale": scale,
+        "scaled_coefficients": list(SCALED_COEFFS),
+        "mean_S_particles": float(S.mean()),
+        "mean_S_failed_mass": failure.get("mean_S"),
+        "material": mat_name,
+        "front_direction": downslope,
+        "cases": cases,
+        "particles_file": f"{CASE_DIR}/particles.csv",
+        "terrain_file": f"{CASE_DIR}/terrain.csv",
+        "failure_time_s": failure.get("time"),
+        **bound,
+        "end_time_s": end_time,
+        "end_time_cap_s": float(ro["end_time"]),
+        "interfoam_end_time_s": float(ro.get("interfoam_end_time") or 0.0) or end_time,
+        "stop": {"ke_fraction": STOP_KE_FRACTION, "hold_time": STOP_HOLD_TIME},
+    }
+    (outdir / "transition.json").write_text(json.dumps(rec, indent=2) + "\n")
+    return rec
