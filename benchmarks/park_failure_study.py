@@ -39,7 +39,7 @@ sys.path.insert(0, str(ROOT))
 from slidechain.core import scene as sc  # noqa: E402
 from slidechain.stability import ssr as st  # noqa: E402
 from slidechain.stability import input as si  # noqa: E402
-from slidechain.stability.fs_time import Snapshots  # noqa: E402
+from slidechain.core.fields import Snapshots  # noqa: E402
 
 OUT = ROOT / "benchmarks" / "results"
 # name: (beta deg, suction_stress, drain condition)

@@ -27,7 +27,7 @@ ENTRIES = {
     "plot_infiltration": "slidechain.infiltration",
     "solve_ssr_dry": "slidechain.stability",
     "solve_ssr": "slidechain.stability",
-    "failure_surface": "slidechain.stability",
+    "trace_slip_surface": "slidechain.stability",
     "plot_stability": "slidechain.stability",
     "plot_slip_surface": "slidechain.stability",
     "prepare_runout": "slidechain.runout",

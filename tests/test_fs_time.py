@@ -19,6 +19,7 @@ import meshio
 import numpy as np
 import pytest
 
+from slidechain.core import fields
 from slidechain.stability import fs_time
 from slidechain.infiltration import solve as ir
 from slidechain.core import scene as sc
@@ -29,8 +30,8 @@ DATA = Path(__file__).parent / "data"
 def _write_fields(folder: Path, t: float, scale: float) -> None:
     pts = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
     f = lambda a: np.array([a, 2 * a, 3 * a]) * scale
-    (folder / ir.FIELDS).mkdir(exist_ok=True)
-    meshio.write(folder / ir.FIELDS / ir.field_name(t), meshio.Mesh(pts, [("triangle", np.array([[0, 1, 2]]))],
+    (folder / fields.FIELDS).mkdir(exist_ok=True)
+    meshio.write(folder / fields.FIELDS / fields.field_name(t), meshio.Mesh(pts, [("triangle", np.array([[0, 1, 2]]))],
                                                          point_data={"psi": f(-1.0), "theta": f(0.1),
                                                                      "S": f(0.2)}))
 
@@ -38,10 +39,10 @@ def _write_fields(folder: Path, t: float, scale: float) -> None:
 def test_snapshots_interpolate_linearly_in_time(tmp_path):
     for t in (0.0, 100.0, 300.0):
         _write_fields(tmp_path, t, 1.0 + t / 100.0)
-    ir.write_fields_manifest(tmp_path, [0.0, 100.0, 300.0])
+    fields.write_fields_manifest(tmp_path, [0.0, 100.0, 300.0])
     # an earlier run's snapshot at another time: not in the manifest, so never read
     _write_fields(tmp_path, 200.0, 1000.0)
-    s = fs_time.Snapshots(tmp_path)
+    s = fields.Snapshots(tmp_path)
     assert s.times == [0.0, 100.0, 300.0]
     got = s.at(200.0)
     np.testing.assert_allclose(got["psi"], -np.array([1, 2, 3]) * 3.0, rtol=1e-6)
@@ -59,11 +60,11 @@ def test_snapshot_times_cover_the_rain_for_stability():
 def test_snapshots_need_the_manifest(tmp_path):
     _write_fields(tmp_path, 0.0, 1.0)
     with pytest.raises(FileNotFoundError, match="fields.json: missing"):
-        fs_time.Snapshots(tmp_path)
-    ir.write_fields_manifest(tmp_path, [0.0])
-    (tmp_path / ir.FIELDS / "fields_0.vtu").unlink()
+        fields.Snapshots(tmp_path)
+    fields.write_fields_manifest(tmp_path, [0.0])
+    (tmp_path / fields.FIELDS / "fields_0.vtu").unlink()
     with pytest.raises(FileNotFoundError, match="listed in .*fields.json but missing"):
-        fs_time.Snapshots(tmp_path)
+        fields.Snapshots(tmp_path)
 
 
 def test_snapshot_file_names_are_unique():
@@ -71,7 +72,7 @@ def test_snapshot_file_names_are_unique():
     scene["time"]["output_times"] = [3600.3]      # takes fields_3600: the rain onset is left out
     times = ir.snapshot_times(scene)
     assert 3600.3 in times and 3600.0 not in times
-    assert len({ir.field_name(t) for t in times}) == len(times)
+    assert len({fields.field_name(t) for t in times}) == len(times)
     scene["time"]["output_times"] = [100.2, 100.4]
     with pytest.raises(ValueError, match="would both be written to fields_100.vtu"):
         ir.snapshot_times(scene)
@@ -101,7 +102,7 @@ def test_edited_scene_reruns_on_exactly_its_own_fields(wet_run, tmp_path):
     scene, d, _, _ = wet_run
     stale = tmp_path / "infiltration"
     shutil.copytree(d / "infiltration", stale)
-    old_times = ir.read_fields_manifest(stale)
+    old_times = fields.read_fields_manifest(stale)
     edited = copy.deepcopy(scene)
     edited["stability"]["field_interval"] = 3600.0
     edited["materials"]["silt"]["hydraulic"]["K_s"] = 2.0e-5
@@ -109,9 +110,9 @@ def test_edited_scene_reruns_on_exactly_its_own_fields(wet_run, tmp_path):
     assert set(t for t, _ in old_times) - set(new_times)      # the old run wrote other times
     t0 = time.time()
     ir.run(edited, d / "mesh", stale)
-    snaps = fs_time.Snapshots(stale)
+    snaps = fields.Snapshots(stale)
     assert snaps.times == new_times
-    assert sorted(p.name for p in (stale / ir.FIELDS).glob("fields_*")) == sorted(ir.field_name(t) for t in new_times)
+    assert sorted(p.name for p in (stale / fields.FIELDS).glob("fields_*")) == sorted(fields.field_name(t) for t in new_times)
     assert all(p.stat().st_mtime >= t0 - 1 for p in snaps.files)   # every one written by this run
 
 

@@ -17,6 +17,7 @@ import pytest
 
 from slidechain.mesh import slope as mh
 from slidechain.core import scene as sc
+from slidechain.core.geometry import polygon_area
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = {p.stem if p.parent.name == "scenes" else "config": p for p in sc.scene_files()}
@@ -41,7 +42,7 @@ def test_region_areas_equal_polygon_areas(meshes, key):
     region = m.get_cell_data("gmsh:physical", "triangle")
     area, _ = mh.triangle_quality(m.points, tri)
     for i, layer in enumerate(scene["section"]["layers"]):
-        exact = abs(sc.polygon_area(sc.layer_polygon(scene, i)))
+        exact = abs(polygon_area(sc.layer_polygon(scene, i)))
         got = area[region == sc.REGION_TAG0 + i].sum()
         assert got == pytest.approx(exact, rel=1e-9), layer["name"]
         assert summary["regions"][layer["name"]]["area"] == pytest.approx(exact, rel=1e-9)
@@ -80,9 +81,9 @@ def test_tags_match_the_freefem_include(meshes):
     assert tags == mh.tag_table(scene)
     idp = (d / "tags.idp").read_text()
     for name, tag in tags["boundaries"].items():
-        assert re.search(rf"^int bc{mh.camel(name)} = {tag};$", idp, re.M)
+        assert re.search(rf"^int bc{sc.camel(name)} = {tag};$", idp, re.M)
     for name, tag in tags["regions"].items():
-        assert re.search(rf"^int rg{mh.camel(name)} = {tag};$", idp, re.M)
+        assert re.search(rf"^int rg{sc.camel(name)} = {tag};$", idp, re.M)
     labels = re.search(r"boundaryLabels = \[(.*)\]", idp).group(1)
     assert [int(v) for v in labels.split(",")] == list(tags["boundaries"].values())
 

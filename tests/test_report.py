@@ -191,7 +191,7 @@ def test_measured_series_are_drawn_and_compared_at_their_sensor(tmp_path):
                   "value": list(10 - 0.01 * tm + 0.5) + [3.0]}]}
     pi.plot_sensors(scene, tmp_path, tmp_path / "sensors.png")
     assert (tmp_path / "sensors.png").stat().st_size > 0
-    out = pi.measured_vs_model(scene, pi.read_csv(tmp_path / "sensors.csv"))
+    out = pi.measured_vs_model(scene, pi.read_columns(tmp_path / "sensors.csv"))
     assert [m["label"] for m in out] == ["probe", "tensiometer"]
     assert out[0]["rms"] == pytest.approx(0.02, abs=1e-12) and out[0]["mean_difference"] == pytest.approx(0.02, abs=1e-12)
     assert out[1]["rms"] == pytest.approx(0.5, abs=1e-9) and out[1]["mean_difference"] == pytest.approx(-0.5, abs=1e-9)

@@ -29,7 +29,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from slidechain.infiltration.richards import freefem_available
+from slidechain.core.tools import freefem_available
 
 ROOT = Path(__file__).resolve().parent.parent
 NAME = "resume_slope"

@@ -23,9 +23,11 @@ sys.path.insert(0, str(HERE))
 
 from richards_helpers import (TRACY, layered_rectangle, p1_l2_error, polygon_mesh,  # noqa: E402
                               tracy_psi, tracy_top_profile)
-from slidechain.infiltration.input import psi_from_theta, write_freefem_input  # noqa: E402
-from slidechain.infiltration.richards import (freefem_available, read_csv, read_nodal_csv,  # noqa: E402
-                                       read_summary, run_richards)
+from slidechain.core.physics import psi_from_theta  # noqa: E402
+from slidechain.infiltration.input import write_freefem_input  # noqa: E402
+from slidechain.core.tables import read_columns as read_csv  # noqa: E402
+from slidechain.core.tools import freefem_available  # noqa: E402
+from slidechain.infiltration.richards import read_nodal_csv, read_summary, run_richards  # noqa: E402
 
 MASS_TOL = 1e-6          # cumulative relative mass-balance error (issue 3, point 3)
 

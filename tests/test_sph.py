@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 
 from conftest import IN_CI, ROOT, require
+from slidechain.core.physics import bulk_density
 from slidechain.runout import rheology as rh
 
 BUILD = ROOT / "build" / "sph"
@@ -84,7 +85,7 @@ def test_rheology_matches_python_reference(sph_build: Path, tmp_path: Path, law:
     rho_cpp = np.array([float(row["bulk_density"]) for row in rows])
     mu_py = rh.apparent_viscosity(law, pts[:, 1], pts[:, 2], pts[:, 0], coeffs)
     np.testing.assert_allclose(mu_cpp, mu_py, rtol=1e-10, atol=0)
-    np.testing.assert_allclose(rho_cpp, rh.bulk_density(pts[:, 0], 0.4, 2625.0, 1000.0), rtol=1e-12)
+    np.testing.assert_allclose(rho_cpp, bulk_density(pts[:, 0], 0.4, 2625.0, 1000.0), rtol=1e-12)
     assert np.all(mu_cpp <= coeffs["mu_max"])
 
 

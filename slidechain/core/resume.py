@@ -9,7 +9,7 @@ removed, as ``snakemake --unlock`` does. A lock held by a live Snakemake is left
 run stops with its LockException, as it should). The Makefile runs this before
 ``snakemake --rerun-incomplete``, which redoes the jobs an interruption left incomplete.
 
-Entry: ``python -m slidechain resume [FOLDER]`` (default: the current folder).
+Entry: ``python -m slidechain resume [--workdir FOLDER]`` (default: the current folder).
 """
 from __future__ import annotations
 

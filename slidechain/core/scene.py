@@ -21,12 +21,13 @@ import re
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Mapping
 
 import jsonschema
 import yaml
 
-from slidechain.core.tools import ROOT  # noqa: E402
+from slidechain.core.geometry import polygon_area
+from slidechain.core.tools import ROOT
 SCHEMA_PATH = ROOT / "workflow" / "schemas" / "scene.schema.yaml"
 
 # Numeric tags shared with FreeFEM (labels) and gmsh (physical groups): boundary segment i
@@ -239,14 +240,6 @@ def interp(poly: list[list[float]], x: float) -> float:
         if x <= x1:
             return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
     return poly[-1][1]
-
-
-def polygon_area(poly: list[tuple[float, float]]) -> float:
-    """Signed area (shoelace; positive when counter-clockwise)."""
-    a = 0.0
-    for (x0, y0), (x1, y1) in zip(poly, poly[1:] + poly[:1]):
-        a += x0 * y1 - x1 * y0
-    return 0.5 * a
 
 
 @dataclass(frozen=True)
@@ -829,6 +822,53 @@ def parse_scene_text(text: str, source: str) -> Any:
                          "'---'); a scene file holds exactly one")
     return docs[0]
 
+
+class View(Mapping):
+    """A read-only view of a validated scene: ``v.stability.srf_min`` is
+    ``scene["stability"]["srf_min"]``; sections are Views, lists are tuples. The schema has filled
+    every default, so a key that is missing is a bug: its KeyError / AttributeError names the whole
+    path (``scene.stability.srf_min``). ``dict(v)`` or ``v.data`` gives the plain dict (JSON,
+    hashing)."""
+
+    __slots__ = ("_data", "_path")
+
+    def __init__(self, data: Mapping, path: str = "scene"):
+        object.__setattr__(self, "_data", data)
+        object.__setattr__(self, "_path", path)
+
+    @staticmethod
+    def _wrap(value: Any, path: str) -> Any:
+        if isinstance(value, Mapping):
+            return View(value, path)
+        if isinstance(value, list):
+            return tuple(View._wrap(v, f"{path}[{k}]") for k, v in enumerate(value))
+        return value
+
+    def __getitem__(self, key: str) -> Any:
+        try:
+            value = self._data[key]
+        except KeyError:
+            raise KeyError(f"{self._path}.{key}: not in the scene") from None
+        return self._wrap(value, f"{self._path}.{key}")
+
+    def __getattr__(self, key: str) -> Any:
+        try:
+            return self[key]
+        except KeyError as exc:
+            raise AttributeError(exc.args[0]) from None
+
+    def __setattr__(self, key: str, value: Any) -> None:
+        raise AttributeError(f"{self._path}: a scene view is read-only")
+
+    def __iter__(self):
+        return iter(self._data)
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    @property
+    def data(self) -> Mapping:
+        return self._data
 
 def read_scene(path: str | Path) -> dict:
     """The validated scene a run wrote (``results/<scene>/scene.json``, rule write_scene): every

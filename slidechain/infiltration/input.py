@@ -15,6 +15,8 @@ import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+from slidechain.core.physics import psi_from_theta
+
 BOUNDARY_TYPES = ("no_flow", "rainfall", "pressure_head", "total_head", "free_drainage", "seepage_face",
                   "inflow")
 #: Condition types that take the rainfall schedule times a ``rain_factor`` (rainfall: default 1).
@@ -76,23 +78,6 @@ def hydraulic_line(mat: Mapping[str, Any], what: str) -> str:
     else:
         raise ValueError(f"{what}: unknown hydraulic model {model!r}")
     return " ".join([model, _fmt(ks), _fmt(ths), _fmt(thr), _fmt(alpha), _fmt(n), _fmt(ell)])
-
-
-def psi_from_theta(mat: Mapping[str, Any], theta: float) -> float:
-    """Pressure head (m) at which the material holds water content ``theta`` (inverse law)."""
-    ths, thr, alpha = float(mat["theta_s"]), float(mat["theta_r"]), float(mat["alpha"])
-    if not thr < theta <= ths:
-        raise ValueError(
-            f"initial theta {theta} is outside (theta_r, theta_s] = ({thr}, {ths}]: "
-            "at theta_r the suction is infinite; give theta slightly above theta_r or a pressure head")
-    s = (theta - thr) / (ths - thr)
-    if s >= 1.0:
-        return 0.0
-    if mat["model"] == "gardner":
-        return math.log(s) / alpha
-    n = float(mat["n"])
-    m = 1.0 - 1.0 / n
-    return -((s ** (-1.0 / m) - 1.0) ** (1.0 / n)) / alpha
 
 
 def _table(cond: Mapping[str, Any], what: str) -> list[str]:

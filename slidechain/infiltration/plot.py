@@ -24,25 +24,12 @@ from pathlib import Path
 import numpy as np
 
 from slidechain.core import scene as sc
-from slidechain.infiltration.richards import read_csv
+from slidechain.core.tables import read_columns
+from slidechain.core.physics import GAMMA_W, retention
 from slidechain.core.plotstyle import use
 
-RHO_W_G_KPA = 9.81  # kPa per m of head
+KPA_PER_M = GAMMA_W / 1000.0  # pore pressure (kPa) per metre of head
 
-
-def vg_theta_k(h: dict, psi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """theta(psi) and K(psi) of a van Genuchten-Mualem or Gardner material (psi < 0)."""
-    psi = np.minimum(np.asarray(psi, dtype=float), 0.0)
-    if h["model"] == "gardner":
-        se = np.exp(h["alpha"] * psi)
-        return h["theta_r"] + (h["theta_s"] - h["theta_r"]) * se, h["K_s"] * se
-    n = h["n"]
-    m = 1.0 - 1.0 / n
-    x = (h["alpha"] * np.abs(psi)) ** n
-    se = (1.0 + x) ** (-m)
-    # 1 - Se^(1/m) = x / (1 + x) exactly
-    k = h["K_s"] * se ** h["l"] * (1.0 - (x / (1.0 + x)) ** m) ** 2
-    return h["theta_r"] + (h["theta_s"] - h["theta_r"]) * se, k
 
 
 def theta_behind_front(h: dict, q: float) -> float:
@@ -52,12 +39,12 @@ def theta_behind_front(h: dict, q: float) -> float:
     lo, hi = -1e4, -1e-8  # psi bounds (m)
     for _ in range(200):
         mid = -np.sqrt(lo * hi)  # geometric mean of suctions
-        _, k = vg_theta_k(h, np.array([mid]))
+        _, k = retention(h, np.array([mid]))
         if k[0] > q:
             hi = mid
         else:
             lo = mid
-    return float(vg_theta_k(h, np.array([hi]))[0][0])
+    return float(retention(h, np.array([hi]))[0][0])
 
 
 def read_fields(path: Path):
@@ -71,7 +58,7 @@ def read_fields(path: Path):
 
 def output_files(infil: Path) -> list[tuple[float, Path]]:
     """(t, path) of the fields the last infiltration run wrote (its fields.json manifest)."""
-    from slidechain.infiltration.solve import read_fields_manifest
+    from slidechain.core.fields import read_fields_manifest
 
     return read_fields_manifest(infil)
 
@@ -197,7 +184,7 @@ def plot_pore_pressure(scene: dict, infil: Path, out: Path) -> None:
     plt = use()
     files = figure_times(scene, infil)
     fields = [(t, read_fields(p)) for t, p in files]
-    allu = np.concatenate([RHO_W_G_KPA * d["psi"] for _, (_, _, d) in fields])
+    allu = np.concatenate([KPA_PER_M * d["psi"] for _, (_, _, d) in fields])
     lo = min(float(allu.min()), -0.1)
     hi = max(float(allu.max()), 0.1)
     step = 10 ** np.floor(np.log10(max(hi - lo, 1e-3) / 8))
@@ -206,7 +193,7 @@ def plot_pore_pressure(scene: dict, infil: Path, out: Path) -> None:
     fig, axes = _panels(plt, len(files), scene)
     norm = TwoSlopeNorm(vmin=levels[0], vcenter=0.0, vmax=levels[-1])
     for ax, (t, (pts, tri, data)) in zip(axes.flat, fields):
-        u = RHO_W_G_KPA * data["psi"]
+        u = KPA_PER_M * data["psi"]
         cs = ax.tricontourf(pts[:, 0], pts[:, 1], tri, u, levels=levels, cmap="RdBu_r", norm=norm,
                             extend="both")
         if u.min() < 0.0 < u.max():
@@ -247,7 +234,7 @@ def plot_sensors(scene: dict, infil: Path, out: Path) -> None:
         fig.savefig(out)
         plt.close(fig)
         return
-    data = read_csv(infil / "sensors.csv")
+    data = read_columns(infil / "sensors.csv")
     t_min = data["t"] / 60.0
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     allsuc = []
@@ -295,7 +282,7 @@ def plot_all(scene: dict, infil: Path, report: Path) -> None:
     plot_contours(scene, infil, report / "theta_contours.png")
     plot_pore_pressure(scene, infil, report / "pore_pressure.png")
     plot_sensors(scene, infil, report / "sensors.png")
-    measured = measured_vs_model(scene, read_csv(infil / "sensors.csv")) if scene["sensors"] else []
+    measured = measured_vs_model(scene, read_columns(infil / "sensors.csv")) if scene["sensors"] else []
     (report / "measured_vs_model.json").write_text(json.dumps(measured, indent=2) + "\n")
     fs = front_speed(scene, infil)
     (report / "front_speed.json").write_text(json.dumps(fs, indent=2) + "\n")

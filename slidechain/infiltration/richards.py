@@ -6,22 +6,15 @@ and (with ``csv=True``) ``fields_<t>.csv``. Nothing runs at import.
 """
 from __future__ import annotations
 
-import csv
 import json
-import os
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
 
+from slidechain.core.tables import read_columns
 from slidechain.core.tools import ROOT  # noqa: E402
 SCRIPT = ROOT / "freefem" / "richards.edp"
-FREEFEM = "FreeFem++-nw"
-
-
-def freefem_available() -> bool:
-    return shutil.which(FREEFEM) is not None
 
 
 def run_richards(mesh: Path, input_file: Path, outdir: Path, *, csv_fields: bool = False,
@@ -32,7 +25,7 @@ def run_richards(mesh: Path, input_file: Path, outdir: Path, *, csv_fields: bool
     ``extra_args``: further ``-rich.*`` flags (tests: ``("-rich.release", "0")``). With
     ``stream_log``, the solver's output goes into that file as it runs (and to ``on_line``, a
     callable taking each line), not only at the end."""
-    from slidechain.core.tools import apply_env
+    from slidechain.core.tools import FREEFEM, apply_env, run_tool
 
     apply_env()
     outdir = Path(outdir)
@@ -41,39 +34,15 @@ def run_richards(mesh: Path, input_file: Path, outdir: Path, *, csv_fields: bool
         (outdir / stale).unlink(missing_ok=True)
     cmd = [FREEFEM, "-nw", "-ne", str(SCRIPT), "-rich.mesh", str(mesh), "-rich.in", str(input_file),
            "-rich.out", str(outdir), "-rich.csv", "1" if csv_fields else "0", "-rich.verbose", str(verbose), *extra_args]
-    if stream_log is None:
-        return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=os.environ.copy())
-    lines: list[str] = []
-    with open(stream_log, "w") as log, subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                                         text=True, bufsize=1, env=os.environ.copy()) as p:
-        try:
-            for line in p.stdout:
-                log.write(line)
-                log.flush()
-                lines.append(line)
-                if on_line is not None:
-                    on_line(line)
-        except BaseException:   # a full disk, Ctrl-C: never leave the solver blocked on its pipe
-            p.kill()
-            raise
-    return subprocess.CompletedProcess(cmd, p.returncode, "".join(lines), "")
+    return run_tool(cmd, log=stream_log, on_line=on_line, timeout=timeout)
 
 
 def read_summary(outdir: Path) -> dict:
     return json.loads((Path(outdir) / "summary.json").read_text())
 
 
-def read_csv(path: Path) -> dict[str, np.ndarray]:
-    """Columns of a numeric CSV with a header line, as float arrays."""
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
-    head, body = rows[0], rows[1:]
-    data = np.array([[float(v) for v in r] for r in body]) if body else np.zeros((0, len(head)))
-    return {name: data[:, j] for j, name in enumerate(head)}
-
-
 def read_nodal_csv(outdir: Path, t: float) -> dict[str, np.ndarray]:
-    return read_csv(Path(outdir) / f"fields_{round(t)}.csv")
+    return read_columns(Path(outdir) / f"fields_{round(t)}.csv")
 
 
 def read_vtu(outdir: Path, t: float):

@@ -27,14 +27,9 @@ import numpy as np
 
 from slidechain.core import integrity as ig
 from slidechain.core import scene as sc
+from slidechain.core.geometry import polygon_area
 
 ALGORITHMS = {"meshadapt": 1, "delaunay": 5, "frontal_delaunay": 6}
-
-
-def camel(name: str) -> str:
-    """``left_wall`` -> ``LeftWall`` (FreeFEM identifiers cannot contain underscores); defined
-    in slidechain/core/scene.py, which refuses two names that collide once camel-cased."""
-    return sc.camel(name)
 
 
 def tag_table(scene: dict) -> dict:
@@ -56,8 +51,8 @@ def freefem_include(tags: dict, scene_name: str) -> str:
              f"int nRegions = {len(r)};",
              "int[int] regionTags = [" + ", ".join(map(str, r.values())) + "];",
              "string[int] regionNames = [" + ", ".join(f'"{k}"' for k in r) + "];"]
-    lines += [f"int bc{camel(k)} = {v};" for k, v in b.items()]
-    lines += [f"int rg{camel(k)} = {v};" for k, v in r.items()]
+    lines += [f"int bc{sc.camel(k)} = {v};" for k, v in b.items()]
+    lines += [f"int rg{sc.camel(k)} = {v};" for k, v in r.items()]
     return "\n".join(lines) + "\n"
 
 
@@ -233,7 +228,7 @@ def summarize(scene: dict, m, tags: dict) -> dict:
             "material": layer["material"],
             "triangles": int(np.sum(region == tag)),
             "area": float(np.sum(area[region == tag])),
-            "polygon_area": abs(sc.polygon_area(sc.layer_polygon(scene, i))),
+            "polygon_area": abs(polygon_area(sc.layer_polygon(scene, i))),
         }
     boundaries = {name: {"tag": tag, "edges": int(np.sum(ltag == tag)),
                          "length": float(np.sum(seg_len[ltag == tag]))}

@@ -9,10 +9,10 @@ def write_report(scene: Path, scene_yaml: Path, results_dir: Path, report_dir: P
                  bench: list[Path]) -> int:
     """Gather every stage's outputs of one scene into its report."""
     from slidechain.core.scene import read_scene
-    from slidechain.report.summary import headline as headline_of, write
+    from slidechain.report.summary import headline_table, write
 
     rep = write(read_scene(scene), scene_yaml, results_dir, bench, report_dir)
-    print(headline_of(rep)[0])
+    print(headline_table(rep)[0])
     return 0
 
 

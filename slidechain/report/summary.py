@@ -47,20 +47,16 @@ from pathlib import Path
 import numpy as np
 
 from slidechain.core import scene as sc
+from slidechain.core.physics import RHO_WATER
+from slidechain.core.tables import read_array, read_columns
 from slidechain.core.tools import ROOT
 
 STOP_FRACTION = 0.01   # KE below this fraction of its peak (to the end) counts as stopped
-RHO_WATER = 1000.0
 
 
 # ---------------------------------------------------------------- reading
 def _read_json(path: Path) -> dict | None:
     return json.loads(path.read_text()) if path.exists() else None
-
-
-def _series(path: Path) -> dict[str, np.ndarray]:
-    data = np.genfromtxt(path, delimiter=",", names=True)
-    return {k: np.atleast_1d(data[k]) for k in data.dtype.names}
 
 
 def choices(yaml_text: str) -> list[str]:
@@ -162,7 +158,7 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
     m = json.loads((d / "metrics.json").read_text())
     if m.get("status") != "ok":
         return {"status": m.get("status"), "reason": m.get("reason")}
-    s = _series(d / "series.csv")
+    s = read_columns(d / "series.csv")
     k = int(np.argmax(s["kinetic_energy"]))
     speeds, times, cent = [], [], []
     for f in m["frames"]:
@@ -203,7 +199,7 @@ def foam_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
     m = json.loads((d / "metrics.json").read_text())
     if m.get("status") != "ok":
         return {"status": m.get("status"), "reason": m.get("reason")}
-    s = _series(d / "series.csv")
+    s = read_columns(d / "series.csv")
     k = int(np.argmax(s["kinetic_energy"]))
     case = d / "case"
     peak_u, peak_t = float("nan"), float("nan")
@@ -385,7 +381,7 @@ def gather(scene: dict, scene_yaml_text: str, results: Path, bench: Path | list[
             slip = np.asarray(failure["slip_polyline"], float)
             top_i = int(np.argmax(slip[:, 1]))
             top = (float(slip[top_i, 0]), float(slip[top_i, 1]))
-            terrain = np.loadtxt(results / "runout" / transition["terrain_file"], delimiter=",", skiprows=1)
+            terrain = read_array(results / "runout" / transition["terrain_file"])
             rows = []
             for law in scene["runout"]["rheologies"]:
                 d = results / "runout" / f"sph_{law}"
@@ -456,7 +452,7 @@ def _t(s: float | None) -> str:
     return "-" if s is None else f"{fmt(s)} s ({s / 60:.1f} min)"
 
 
-def headline(rep: dict) -> tuple[str, list[tuple[str, str]]]:
+def headline_table(rep: dict) -> tuple[str, list[tuple[str, str]]]:
     """First line of the page and the headline table (quantity, value)."""
     name = rep["scene"]
     fs = rep.get("fs", {})
@@ -530,7 +526,7 @@ def _table(header: list[str], rows: list[list[str]]) -> list[str]:
 
 
 def markdown(rep: dict) -> str:
-    first, rows = headline(rep)
+    first, rows = headline_table(rep)
     md = [f"# {first}", "", rep["description"], ""]
     md += _table(["quantity", "value"], [list(r) for r in rows]) + [""]
     if rep["status"] == "failed" and rep.get("runout"):

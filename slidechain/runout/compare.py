@@ -25,14 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
+from slidechain.core.tables import read_columns
 from slidechain.core.plotstyle import message_figure
 
 LEFT_WARNING = 0.01   # fraction of the mass leaving the domain above which the report warns
-
-
-def _series(path: Path) -> dict[str, np.ndarray]:
-    data = np.genfromtxt(path, delimiter=",", names=True)
-    return {k: np.atleast_1d(data[k]) for k in data.dtype.names}
 
 
 def sph_centroids(sph_dir: Path, metrics: dict, at: float | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -77,7 +73,7 @@ def compare_one(runout: Path, law: str, m_sph: float) -> dict:
     sph_dir, foam_dir = runout / f"sph_{law}", runout / f"foam_{law}"
     ms = json.loads((sph_dir / "metrics.json").read_text())
     mf = json.loads((foam_dir / "metrics.json").read_text())
-    ss, sf = _series(sph_dir / "series.csv"), _series(foam_dir / "series.csv")
+    ss, sf = read_columns(sph_dir / "series.csv"), read_columns(foam_dir / "series.csv")
     ke_sph_on_foam = np.interp(sf["t"], ss["t"], ss["kinetic_energy"])
     # the SPH peak within the window both solvers cover (interFoam may stop at the end of the
     # sliding phase): the peaks and the KE(t) RMS compare the same times
@@ -98,7 +94,7 @@ def compare_one(runout: Path, law: str, m_sph: float) -> dict:
         ms["runout"] = abs(ms["front_final"] - ms["front_initial"])
         dep_rms = None
     else:
-        ds, df = _series(sph_dir / "deposit.csv"), _series(foam_dir / "deposit.csv")
+        ds, df = read_columns(sph_dir / "deposit.csv"), read_columns(foam_dir / "deposit.csv")
         th_foam = np.interp(ds["x"], df["x"], df["thickness"], left=0.0, right=0.0)
         th_max = max(float(np.max(ds["thickness"])), 1e-30)
         dep_rms = float(np.sqrt(np.mean((th_foam - ds["thickness"]) ** 2)) / th_max)
@@ -152,11 +148,11 @@ def plot(runout: Path, laws: list[str], out: Path) -> None:
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
     for i, law in enumerate(laws):
         c = f"C{i}"
-        ss = _series(runout / f"sph_{law}" / "series.csv")
-        sf = _series(runout / f"foam_{law}" / "series.csv")
+        ss = read_columns(runout / f"sph_{law}" / "series.csv")
+        sf = read_columns(runout / f"foam_{law}" / "series.csv")
         a1.plot(ss["t"], ss["kinetic_energy"], "-", color=c, label=f"SPH, {law}")
         a1.plot(sf["t"], sf["kinetic_energy"], "o--", color=c, ms=3, label=f"interFoam, {law}")
-        df = _series(runout / f"foam_{law}" / "deposit.csv")
+        df = read_columns(runout / f"foam_{law}" / "deposit.csv")
         ms = json.loads((runout / f"sph_{law}" / "metrics.json").read_text())
         t_foam = float(sf["t"][-1])
         if t_foam < float(ms["t_end"]) * (1 - 1e-6):
@@ -168,7 +164,7 @@ def plot(runout: Path, laws: list[str], out: Path) -> None:
             a2.plot(df["x"], df["thickness"], "--", color=c, label=f"interFoam, {law}, t = {t_foam:.3g} s")
             ylab = "mass thickness at the interFoam end time (m)"
         else:
-            ds = _series(runout / f"sph_{law}" / "deposit.csv")
+            ds = read_columns(runout / f"sph_{law}" / "deposit.csv")
             a2.plot(ds["x"], ds["thickness"], ".", ms=3, color=c, label=f"SPH, {law}")
             a2.plot(df["x"], df["thickness"], "--", color=c, label=f"interFoam, {law}")
             ylab = "deposit thickness at the end (m)"

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from slidechain.core.tables import read_array
 from slidechain.core.plotstyle import message_figure, use
 
 NAMES = ("runout_snapshots.png", "runout_deposit.png", "runout_series.png")
@@ -49,7 +50,7 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
         return
     name = scene["scene"]["name"]
     laws = list(rec["cases"])
-    terrain = np.loadtxt(runout / rec["terrain_file"], delimiter=",", skiprows=1)
+    terrain = read_array(runout / rec["terrain_file"])
     failure = json.loads((stability / "failure.json").read_text())
     poly = np.asarray(failure["failed_polygon"], float)
     slip = np.asarray(failure["slip_polyline"], float)
@@ -70,7 +71,7 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
     ms = max(1.0, 6000.0 / max(len(frames[laws[0]][0][1]), 1) ** 1.0)
 
     # the bed each run used (slidechain/runout/sph.py lengthens it when the mass reaches its end)
-    beds = {law: (np.loadtxt(runout / f"sph_{law}" / "terrain.csv", delimiter=",", skiprows=1)
+    beds = {law: (read_array(runout / f"sph_{law}" / "terrain.csv")
                   if (runout / f"sph_{law}" / "terrain.csv").exists() else terrain) for law in laws}
 
     def ground(ax, law=None):

@@ -22,7 +22,7 @@ Regularisation (stated choices, identical in C++):
 Table 1 interpolation in S: piecewise linear in S of ``log10 A`` and of ``B`` between the
 nodes S = 0.10, 0.20, 0.30, 0.342; constant below 0.10 and at and above 0.342.
 
-Bulk density (eq. 16): ``rho_b = (1 - kappa) rho_p + kappa S rho_w``.
+Bulk density (eq. 16): slidechain/core/physics.py (bulk_density).
 
 Inputs: numbers or numpy arrays. Outputs: numpy arrays (or floats). Nothing runs at import.
 """
@@ -125,8 +125,3 @@ def apparent_viscosity(law: str, gamma_dot: ArrayLike, pressure: ArrayLike, S: A
         return mu_i(gamma_dot, pressure, c["d_p"], c["rho_p"], c["mu_s"], c["mu_2"], c["I0"], c["p_min"],
                     **common)
     raise ValueError(f"unknown rheology '{law}' (expected one of {', '.join(LAWS)})")
-
-
-def bulk_density(S: ArrayLike, porosity: float, rho_p: float, rho_water: float = 1000.0) -> np.ndarray:
-    """Eq. 16: rho_b = (1 - kappa) rho_p + kappa S rho_w (kg/m3)."""
-    return (1.0 - porosity) * rho_p + porosity * np.asarray(S, dtype=float) * rho_water

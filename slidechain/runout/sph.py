@@ -28,13 +28,13 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 
+from slidechain.core.tables import read_array
 from slidechain.core.pvd import write_pvd
-from slidechain.core.tools import ROOT, apply_env
+from slidechain.core.tools import ROOT, apply_env, run_tool
 from slidechain.runout.transition import extend_bed
 
 SPH = ROOT / "build" / "sph" / "slidechain-sph"
@@ -72,7 +72,7 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
     cdir = case_file.parent   # the case names its particles and terrain relative to itself
     case = json.loads(case_file.read_text())
     case["particles"] = str((cdir / case["particles"]).resolve())
-    terrain = np.loadtxt(cdir / case["walls"]["terrain"], delimiter=",", skiprows=1, ndmin=2)
+    terrain = read_array(cdir / case["walls"]["terrain"])
     cap = float(rec.get("end_time_cap_s", case["end_time"]))
     minus = case["output"]["front_direction"] == "-x"
     attempts = []
@@ -95,19 +95,15 @@ def run(transition: Path, rheology: str, outdir: Path) -> dict:
         (outdir / "case.json").write_text(json.dumps(case, indent=2) + "\n")
         # the solver's progress line (every 2 s of wall time) streams into sph.log and into this
         # stage's log as it runs, not at the end
-        tail: list[str] = []
-        with open(outdir / "sph.log", "w") as log, subprocess.Popen(
-                [str(SPH), "run", str(outdir / "case.json"), "--out", str(outdir)], stdout=subprocess.PIPE,
-                stderr=subprocess.STDOUT, text=True, bufsize=1) as p:
-            for line in p.stdout:
-                log.write(line)
-                log.flush()
-                print(line, end="", flush=True)
-                tail = (tail + [line])[-20:]
-                if line.startswith("slidechain-sph: t = "):
-                    bar.line(line[len("slidechain-sph: "):].strip())
+        def on_line(line: str) -> None:
+            print(line, end="", flush=True)
+            if line.startswith("slidechain-sph: t = "):
+                bar.line(line[len("slidechain-sph: "):].strip())
+
+        p = run_tool([SPH, "run", outdir / "case.json", "--out", outdir], log=outdir / "sph.log", on_line=on_line)
         if p.returncode != 0:
-            raise RuntimeError(f"slidechain-sph failed (exit {p.returncode}): {''.join(tail)[-2000:]}")
+            tail = "".join(p.stdout.splitlines(keepends=True)[-20:])
+            raise RuntimeError(f"slidechain-sph failed (exit {p.returncode}): {tail[-2000:]}")
         m = json.loads((outdir / "metrics.json").read_text())
         # particles that ran off the end of the bed: more than the mass beyond the front (the
         # front_mass_fraction, 0: any) means the bed was too short

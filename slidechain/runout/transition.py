@@ -56,8 +56,9 @@ from pathlib import Path
 import numpy as np
 
 from slidechain.core import scene as sc
+from slidechain.core.geometry import distance_to_polyline, fold_back, inside_polygon, polygon_area
+from slidechain.core.physics import G, RHO_WATER, bulk_density
 
-RHO_WATER = 1000.0
 # CHOICEs of the stop and of the bed (module docstring)
 MU_MIN = 0.1             # minimal friction coefficient of the energy line (travel bound H / MU_MIN)
 END_FACTOR = 4.0         # end time = END_FACTOR x path / sqrt(2 g H)
@@ -69,34 +70,9 @@ STOP_HOLD_TIME = 0.5     # ... for 0.5 s
 # foot and 10 % beyond 140 m (2026-12-16, benchmarks/results/ruedlingen_sph_runout.json); the
 # farthest particle is still reported.
 FRONT_MASS_FRACTION = 0.01
-G = 9.81
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
 SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
 P_MIN_DEFAULT = 10.0     # the SPH's and the OpenFOAM library's pressure floor (Pa)
-
-
-def inside_polygon(poly: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Even-odd rule: True for the points inside the closed polygon."""
-    x, y = pts[:, 0], pts[:, 1]
-    inside = np.zeros(len(pts), bool)
-    xj, yj = poly[-1]
-    for xi, yi in poly:
-        cross = ((yi > y) != (yj > y))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xc = (xj - xi) * (y - yi) / (yj - yi) + xi
-        inside ^= cross & (x < xc)
-        xj, yj = xi, yi
-    return inside
-
-
-def distance_to_polyline(line: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Euclidean distance of each point to a polyline."""
-    d = np.full(len(pts), np.inf)
-    for a, b in zip(line[:-1], line[1:]):
-        ab = b - a
-        t = np.clip(((pts - a) @ ab) / max(ab @ ab, 1e-300), 0.0, 1.0)
-        d = np.minimum(d, np.linalg.norm(pts - (a + t[:, None] * ab), axis=1))
-    return d
 
 
 def lattice(poly: np.ndarray, slip: np.ndarray, dx: float) -> tuple[np.ndarray, float]:
@@ -106,16 +82,9 @@ def lattice(poly: np.ndarray, slip: np.ndarray, dx: float) -> tuple[np.ndarray, 
     ys = np.arange(np.floor(lo[1] / dx), np.ceil(hi[1] / dx)) * dx + 0.5 * dx
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     pts = np.column_stack([gx.ravel(), gy.ravel()])
-    pts = pts[inside_polygon(poly, pts)]
-    keep = distance_to_polyline(slip, pts) >= 0.5 * dx
+    pts = pts[inside_polygon(pts, poly)]
+    keep = distance_to_polyline(pts, slip) >= 0.5 * dx
     return pts[keep], float(keep.mean()) if len(keep) else 0.0
-
-
-def fold_back(line: np.ndarray) -> float:
-    """How far a polyline walked with increasing x turns back: the largest drop of x below the
-    largest x reached before it (m); 0 for a graph y(x)."""
-    x = line[:, 0] if line[0, 0] <= line[-1, 0] else line[::-1, 0]
-    return float(np.max(np.maximum.accumulate(x) - x))
 
 
 def post_failure_terrain(surface: np.ndarray, slip: np.ndarray) -> np.ndarray:
@@ -256,7 +225,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
     bound = travel_bound(poly, pts, terrain, downslope)
     terrain = extend_bed(terrain, downslope, bound["bed_end_x"])
     end_time = min(float(ro["end_time"]), bound["end_time_estimate_s"])
-    area = float(abs(sc.polygon_area([tuple(p) for p in poly])))
+    area = abs(polygon_area(poly))
     scale = area / (len(pts) * dx * dx)
     with open(cdir / "terrain.csv", "w", newline="") as fh:
         w = csv.writer(fh)
@@ -293,7 +262,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
         (cdir / name).write_text(json.dumps(case, indent=2) + "\n")
         cases[law] = f"{CASE_DIR}/{name}"
     porosity, rho_p = grain["porosity"], grain["particle_density"]
-    rho_b = (1 - porosity) * rho_p + porosity * S * RHO_WATER
+    rho_b = bulk_density(S, porosity, rho_p)
     rec = {
         "status": "ok",
         "particles": int(len(pts)),

@@ -1,5 +1,5 @@
 """Stage 1c, stability (FreeFEM strength reduction, Bishop, the slip surface): rules
-``solve_ssr_dry``, ``solve_ssr``, ``plot_stability`` and ``plot_slip_surface``; ``failure_surface``
+``solve_ssr_dry``, ``solve_ssr``, ``plot_stability`` and ``plot_slip_surface``; ``trace_slip_surface``
 re-traces a stored mechanism."""
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ def solve_ssr(scene: Path, mesh_dir: Path, infiltration_dir: Path, outdir: Path)
     return 0
 
 
-def failure_surface(scene: Path, mesh: Path, mechanism: Path, outdir: Path, fields: Path | None = None,
+def trace_slip_surface(scene: Path, mesh: Path, mechanism: Path, outdir: Path, fields: Path | None = None,
                     time: float | None = None, summary: Path | None = None) -> int:
     """Trace the slip surface of a stored SSR mechanism (FIELDS: csv with psi, theta, S in mesh
     order; SUMMARY: the SSR summary.json, for F_S and the failed SRF)."""

@@ -56,7 +56,7 @@ by the polygon (Sutherland-Hodgman against the convex triangle), and a linear fi
 to area x value at the piece's centroid. Percentiles, the histogram and the nonlinear means
 (suction, positive pressure) use 64 sub-triangles per clipped piece (area-weighted samples).
 
-Entry: ``python -m slidechain failure_surface SCENE.yaml MESH.msh MECHANISM.vtu OUTDIR
+Entry: ``python -m slidechain trace_slip_surface SCENE.yaml MESH.msh MECHANISM.vtu OUTDIR
 [--fields FIELDS.csv] [--time T] [--summary summary.json]``.
 """
 from __future__ import annotations
@@ -68,9 +68,11 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from slidechain.core.geometry import distance_to_polyline, fold_back, inside_polygon, polygon_area
+from slidechain.core.physics import GAMMA_W
+
 LAMBDA_FRACTION = 0.5           # a step belongs to the ridge when its strain exceeds half the path's mean
 ANGLE_MAX_DEG = 80.0            # steepest step of the path between two interior columns
-GAMMA_W = 1000.0 * 9.81         # N/m3 (as slidechain/stability/input.py)
 PERCENTILES = (5, 10, 25, 50, 75, 90, 95)
 S_BINS = np.linspace(0.0, 1.0, 11)
 CRITERION = ("slip surface: the ridge of incremental shear strain of the first non-converged SRF "
@@ -189,50 +191,12 @@ def to_mesh_order(mesh_points: np.ndarray, field_points: np.ndarray, values: np.
 
 
 # --------------------------------------------------------------------------------- geometry
-def polygon_area(poly: np.ndarray) -> float:
-    """Signed shoelace area (positive counter-clockwise); closing point optional."""
-    p = np.asarray(poly, float)
-    x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-
-
-def points_in_polygon(pts: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Even-odd ray casting (vectorised over points); boundary points either way."""
-    pts, p = np.asarray(pts, float), np.asarray(poly, float)
-    if np.allclose(p[0], p[-1]):
-        p = p[:-1]
-    x, y = pts[:, 0][:, None], pts[:, 1][:, None]
-    x0, y0 = p[:, 0][None, :], p[:, 1][None, :]
-    x1, y1 = np.roll(p[:, 0], -1)[None, :], np.roll(p[:, 1], -1)[None, :]
-    cross = (y0 > y) != (y1 > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xi = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
-    return np.sum(cross & (x < xi), axis=1) % 2 == 1
-
-
-def distance_to_polyline(pts: np.ndarray, line: np.ndarray) -> np.ndarray:
-    """Distance of each point to an open polyline."""
-    pts, line = np.asarray(pts, float), np.asarray(line, float)
-    a, b = line[:-1][None], line[1:][None]
-    ab = b - a
-    t = np.clip(np.sum((pts[:, None] - a) * ab, axis=2) / np.maximum(np.sum(ab * ab, axis=2), 1e-300), 0, 1)
-    d = pts[:, None] - (a + t[..., None] * ab)
-    return np.sqrt(np.min(np.sum(d * d, axis=2), axis=1))
-
-
 def resample_polyline(line: np.ndarray, n: int = 200) -> np.ndarray:
     """n points equally spaced by arc length along a polyline (for distances and plots)."""
     line = np.asarray(line, float)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(line, axis=0).T))])
     t = np.linspace(0.0, s[-1], n)
     return np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
-
-
-def fold_back(line: np.ndarray) -> float:
-    """How far a polyline walked with increasing x turns back: the largest drop of x below the
-    largest x reached before it (m); 0 for a graph y(x) (as slidechain/runout/transition.py checks)."""
-    x = line[:, 0] if line[0, 0] <= line[-1, 0] else line[::-1, 0]
-    return float(np.max(np.maximum.accumulate(x) - x))
 
 
 def ground_between(surface: np.ndarray, xa: float, xb: float) -> np.ndarray:
@@ -561,7 +525,7 @@ def polygon_pieces(mesh: Mesh2D, poly: np.ndarray) -> list[tuple[int, np.ndarray
     tc = tp[cand]
     diam = np.max(np.linalg.norm(tc - np.roll(tc, 1, axis=1), axis=2), axis=1)
     flat = tc.reshape(-1, 2)
-    inv = points_in_polygon(flat, p).reshape(-1, 3)
+    inv = inside_polygon(flat, p).reshape(-1, 3)
     far = (distance_to_polyline(flat, np.vstack([p, p[:1]])).reshape(-1, 3).min(axis=1) > diam)
     out = []
     for t, whole, none in zip(cand, inv.all(axis=1) & far, ~inv.any(axis=1) & far):
@@ -667,7 +631,7 @@ def mass_statistics(mesh: Mesh2D, poly: np.ndarray, S: np.ndarray | None = None,
 # ---------------------------------------------------------------------------------- outputs
 def failed_triangles(mesh: Mesh2D, poly: np.ndarray) -> np.ndarray:
     """Indices of the mesh triangles whose centroid lies inside the polygon."""
-    return np.flatnonzero(points_in_polygon(mesh.points[mesh.triangles].mean(axis=1), poly))
+    return np.flatnonzero(inside_polygon(mesh.points[mesh.triangles].mean(axis=1), poly))
 
 
 def write_failed_mass_vtu(path: Path, mesh: Mesh2D, poly: np.ndarray,

@@ -48,7 +48,8 @@ import numpy as np
 
 from slidechain.stability import schedule as fs_schedule
 from slidechain.core import integrity as ig
-from slidechain.infiltration import solve as ir
+from slidechain.core.fields import Snapshots
+from slidechain.core.scene import View
 from slidechain.stability import ssr as st
 from slidechain.stability import input as si
 
@@ -58,40 +59,6 @@ from slidechain.core.tools import ROOT  # noqa: E402
 # return mapping): during the coarse scan the next scan times start whenever a process is free,
 # on the 2-core machines.
 WORKERS = 2
-
-
-class Snapshots:
-    """Infiltration fields on the mesh vertices at the written times, interpolated in time."""
-
-    def __init__(self, infil: Path):
-        import meshio
-
-        # Exactly the fields the last infiltration run wrote (its manifest), never a listing of
-        # the folder: an earlier run's fields_<t>.vtu at other times must not be mixed in.
-        listed = ir.read_fields_manifest(infil)
-        self.times: list[float] = [t for t, _ in listed]
-        self.files: list[Path] = [p for _, p in listed]
-        self._cache: dict[int, dict[str, np.ndarray]] = {}
-        self._meshio = meshio
-
-    def _load(self, k: int) -> dict[str, np.ndarray]:
-        if k not in self._cache:
-            m = self._meshio.read(self.files[k])
-            self._cache[k] = {n: np.asarray(m.point_data[n], float).reshape(-1)
-                              for n in ("psi", "theta", "S")}
-        return self._cache[k]
-
-    def at(self, t: float) -> dict[str, np.ndarray]:
-        """psi, theta, S at time t (linear between snapshots, clamped to the written range)."""
-        ts = self.times
-        if t <= ts[0]:
-            return self._load(0)
-        if t >= ts[-1]:
-            return self._load(len(ts) - 1)
-        k = int(np.searchsorted(ts, t)) - 1
-        w = (t - ts[k]) / (ts[k + 1] - ts[k])
-        a, b = self._load(k), self._load(k + 1)
-        return {n: (1 - w) * a[n] + w * b[n] for n in a}
 
 
 RESUME_DIR = ".ssr_done"   # a resume cache beside the outputs, not one (Snakemake leaves it)
@@ -131,81 +98,88 @@ def clear_outputs(outdir: Path) -> None:
         (outdir / name).unlink(missing_ok=True)
 
 
-def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
-    ig.check_mesh(mesh_dir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    snaps = Snapshots(infil)
-    clear_outputs(outdir)
-    tags = json.loads((mesh_dir / "tags.json").read_text())
-    numerics = scene["stability"]
-    rows: dict[float, dict] = {}
+class Analyses:
+    """The SSR analyses of one F_S(t) run, one per time that needs its own.
 
-    fields: dict[float, Path] = {}
+    During the coarse scan ``WORKERS`` SSR processes run at a time (the two cores): a time and
+    the next scan times that need their own SSR, each started as soon as a process is free, so
+    neither core waits for the slower of a pair. Each time's search depends on its own state
+    only (Bishop start, cold trials), so the results do not depend on the order or on which
+    finishes first. A time whose search finished in an interrupted run of the same inputs is
+    taken from the resume cache (``RESUME_DIR``)."""
 
-    def field_file(t: float) -> Path:
-        if t not in fields:
-            f = snaps.at(t)
-            d = run_dir(outdir, t)
+    def __init__(self, scene: dict, mesh_dir: Path, outdir: Path, snaps: Snapshots,
+                 grid: list[float], pool: ThreadPoolExecutor):
+        from slidechain.core.progress import Progress
+
+        self.scene, self.view = scene, View(scene)
+        self.mesh_dir, self.outdir, self.snaps, self.grid, self.pool = mesh_dir, outdir, snaps, grid, pool
+        self.numerics = self.view.stability
+        self.tags = json.loads((mesh_dir / "tags.json").read_text())
+        self.rows: dict[float, dict] = {}          # t -> the SSR row of a computed time
+        self.pending: dict[float, Future] = {}     # SSRs in flight
+        self.resumed: list[float] = []
+        self._fields: dict[float, Path] = {}
+        self._states: dict[float, np.ndarray] = {}
+        self.bar = Progress(f"F_S(t) {self.view.scene.name}")
+
+    def field_file(self, t: float) -> Path:
+        """The SSR field file of time t (pore pressures and unit weights), written once."""
+        if t not in self._fields:
+            f = self.snaps.at(t)
+            d = run_dir(self.outdir, t)
             d.mkdir(parents=True, exist_ok=True)
-            fields[t] = si.wet_field(scene, tags, mesh_dir / "mesh.msh", d / "field.txt",
-                                     f["psi"], f["theta"])
-        return fields[t]
+            self._fields[t] = si.wet_field(self.scene, self.tags, self.mesh_dir / "mesh.msh",
+                                           d / "field.txt", f["psi"], f["theta"])
+        return self._fields[t]
 
-    states: dict[float, np.ndarray] = {}
-
-    def state(t: float) -> np.ndarray:
+    def state(self, t: float) -> np.ndarray:
         """Unit weight and effective pore pressure at t (the state compared for reuse)."""
-        if t not in states:
-            data = np.loadtxt(field_file(t), skiprows=1)
-            states[t] = np.concatenate([data[:, 2], data[:, 3]])
-        return states[t]
+        if t not in self._states:
+            data = np.loadtxt(self.field_file(t), skiprows=1)
+            self._states[t] = np.concatenate([data[:, 2], data[:, 3]])
+        return self._states[t]
 
-    def evaluate(t: float) -> float:
-        """F_S at t. During the scan, WORKERS SSR processes run at a time (the two cores): t and
-        the next scan times that need their own SSR, each started as soon as a process is free,
-        so neither core waits for the slower of a pair. Each time's search depends on its own
-        state only (Bishop start, cold trials), so the results do not depend on the order or on
-        which finishes first."""
-        if t not in pending:
-            field_file(t)   # written here, in the main thread, never by two threads at once
-            pending[t] = pool.submit(solve, t)
-        if t == 0.0 or any(abs(g - t) < 1e-9 for g in grid):
-            look_ahead(t)
-        return finish(t, pending.pop(t).result())
-
-    def look_ahead(t: float) -> None:
-        """Start the scan times after t that need their own SSR, up to WORKERS runs in flight."""
-        for g in grid:
-            if len(pending) >= WORKERS:
-                return
-            if g <= t + 1e-9 or g in rows or g in pending:
-                continue
-            if any(fs_schedule.same_state(state(g), state(u), numerics["state_tolerance"])
-                   for u in [t, *rows, *pending]):
-                continue
-            pending[g] = pool.submit(solve, g)
-
-    def finish(t: float, res: tuple[float, dict]) -> float:
-        f, row = res
-        rows[t] = row
+    def evaluate(self, t: float) -> float:
+        """F_S at t (the schedule's callback)."""
+        if t not in self.pending:
+            self.field_file(t)   # written here, in the main thread, never by two threads at once
+            self.pending[t] = self.pool.submit(self.solve, t)
+        if t == 0.0 or any(abs(g - t) < 1e-9 for g in self.grid):
+            self.look_ahead(t)
+        f, self.rows[t] = self.pending.pop(t).result()
         return f
 
-    resumed: list[float] = []
-    from slidechain.core.progress import Progress
+    def look_ahead(self, t: float) -> None:
+        """Start the scan times after t that need their own SSR, up to WORKERS runs in flight."""
+        tol = self.numerics.state_tolerance
+        for g in self.grid:
+            if len(self.pending) >= WORKERS:
+                return
+            if g <= t + 1e-9 or g in self.rows or g in self.pending:
+                continue
+            if any(fs_schedule.same_state(self.state(g), self.state(u), tol)
+                   for u in [t, *self.rows, *self.pending]):
+                continue
+            self.pending[g] = self.pool.submit(self.solve, g)
 
-    bar = Progress(f"F_S(t) {scene['scene']['name']}")
+    def drain(self) -> None:
+        """Wait for the scan times started after the failure (not reported) and remove them."""
+        for t_extra, fut in self.pending.items():
+            fut.result()
+            shutil.rmtree(run_dir(self.outdir, t_extra), ignore_errors=True)
 
-    def solve(t: float) -> tuple[float, dict]:
-        d = run_dir(outdir, t)
-        key = resume_key(scene, mesh_dir / "mesh.msh", field_file(t))
-        done = outdir / RESUME_DIR / key
+    def solve(self, t: float) -> tuple[float, dict]:
+        d = run_dir(self.outdir, t)
+        key = resume_key(self.scene, self.mesh_dir / "mesh.msh", self.field_file(t))
+        done = self.outdir / RESUME_DIR / key
         if (done / "summary.json").is_file():   # finished by an interrupted run of these inputs
             shutil.copytree(done, d, dirs_exist_ok=True)
             summary = json.loads((d / "summary.json").read_text())
-            resumed.append(t)
+            self.resumed.append(t)
             print(f"t = {t:.0f} s: {st.format_fs(summary)} (resumed: finished before an interruption)",
                   flush=True)
-            return _result(t, d, summary, summary.get("wall_s_recorded", 0.0))
+            return self.result(t, d, summary, summary.get("wall_s_recorded", 0.0))
         # Each time runs its own search, started at its Bishop F (stability.srf_start, default)
         # or at stability.srf_initial. Every SSR trial starts from the unloaded state (cold
         # start): no plastic history passes between trials or times (the former warm start moved
@@ -214,58 +188,47 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         # limit"), so a start that depends on the analysis order would make F_S(t) depend on it.
         t0 = time.perf_counter()
 
-        def on_line(line: str, t=t) -> None:   # each SRF trial on the terminal (slidechain/core/progress.py)
+        def on_line(line: str) -> None:   # each SRF trial on the terminal (slidechain/core/progress.py)
             if line.startswith("ssr: trial "):
                 words = line.split()
-                bar.line(f"t = {t:.0f} s ({t / 60:.0f} min): trial {words[2]} SRF {words[4]} "
-                         f"{'converged' if words[5] == 'converged' else 'not converged'}")
+                self.bar.line(f"t = {t:.0f} s ({t / 60:.0f} min): trial {words[2]} SRF {words[4]} "
+                              f"{'converged' if words[5] == 'converged' else 'not converged'}")
 
-        summary = st.analyse(scene, mesh_dir, d, numerics, field_file(t), log=d / "ssr.log",
-                             on_line=on_line)
+        summary = st.analyse(self.scene, self.mesh_dir, d, self.numerics.data, self.field_file(t),
+                             log=d / "ssr.log", on_line=on_line)
         wall = time.perf_counter() - t0
         print(f"t = {t:.0f} s: {st.format_fs(summary)}", flush=True)
-        bar.line(f"t = {t:.0f} s: F_S = {summary.get('factor_of_safety', summary['status'])} "
-                 f"(Bishop {summary.get('bishop', {}).get('factor_of_safety', float('nan')):.3f})", force=True)
+        self.bar.line(f"t = {t:.0f} s: F_S = {summary.get('factor_of_safety', summary['status'])} "
+                      f"(Bishop {summary.get('bishop', {}).get('factor_of_safety', float('nan')):.3f})",
+                      force=True)
         if summary["status"] in ("ok", "unstable_below_srfmin", "no_failure_below_srfmax"):
-            tmp = outdir / RESUME_DIR / (key + ".tmp")   # kept for a resume, renamed when complete
+            tmp = self.outdir / RESUME_DIR / (key + ".tmp")   # kept for a resume, renamed when complete
             shutil.rmtree(tmp, ignore_errors=True)
             shutil.copytree(d, tmp)
             (tmp / "summary.json").write_text(json.dumps({**summary, "wall_s_recorded": wall}, indent=2) + "\n")
             shutil.rmtree(done, ignore_errors=True)
             os.replace(tmp, done)
-        return _result(t, d, summary, wall)
+        return self.result(t, d, summary, wall)
 
-    def _result(t: float, d: Path, summary: dict, wall: float) -> tuple[float, dict]:
+    def result(self, t: float, d: Path, summary: dict, wall: float) -> tuple[float, dict]:
+        """(F_S, row) of one finished search."""
         row = {"bishop": summary.get("bishop", {}).get("factor_of_safety", float("nan")),
                "wall_s": wall, "criterion": summary["criterion"], "status": summary["status"]}
         # Searches that leave the SRF range report its bound: below srf_min (< 1, failed) or
         # above srf_max (> 1, stable); the status column says which.
         if summary["status"] == "unstable_below_srfmin":
-            return float(numerics["srf_min"]), row
+            return float(self.numerics.srf_min), row
         if summary["status"] == "no_failure_below_srfmax":
-            return float(numerics["srf_max"]), row
+            return float(self.numerics.srf_max), row
         if summary["status"] != "ok":
             raise RuntimeError(f"SSR at t = {t:.0f} s ended with status {summary['status']}; "
                                f"see {d / 'ssr.log'}")
         return summary["factor_of_safety"], row
 
-    rain = [r["start"] for r in scene["rainfall"] if r["intensity"] > 0]
-    t_end = scene["time"]["end"]
-    t_rain = min(rain) if rain else 0.0
-    grid = [float(g) for g in np.linspace(min(t_rain, t_end), t_end, numerics["scan_times"])]
-    pending: dict[float, Future] = {}
-    t_run = time.perf_counter()
-    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
-        sched = fs_schedule.schedule(evaluate, 0.0, min(t_rain, t_end), t_end,
-                                     numerics["scan_times"], numerics["time_tolerance"],
-                                     state=state, state_rtol=numerics["state_tolerance"],
-                                     scan_times=grid)
-        for t_extra, fut in pending.items():   # a scan time after the failure: not reported
-            fut.result()
-            shutil.rmtree(run_dir(outdir, t_extra), ignore_errors=True)
-    elapsed = time.perf_counter() - t_run
-    bar.close()
-    with open(outdir / "fs_vs_time.csv", "w", newline="") as fh:
+
+def write_table(path: Path, sched, rows: dict[float, dict]) -> None:
+    """fs_vs_time.csv: every time of the schedule, computed or reused, with its source."""
+    with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["t_s", "t_min", "fs_ssr", "fs_bishop", "ssr_status", "computed", "source_t_s",
                     "wall_s"])
@@ -273,6 +236,57 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
             src = rows[r["source"]]
             w.writerow([r["t"], r["t"] / 60.0, r["fs"], src["bishop"], src["status"],
                         int(r["computed"]), r["source"], src["wall_s"] if r["computed"] else 0.0])
+
+
+def write_failure(path: Path, scene: View, mesh_dir: Path, outdir: Path, snaps: Snapshots, sched,
+                  result: dict) -> None:
+    """failure.json: the slip surface and failed mass at the failure time, else the status."""
+    if sched.status != "failed":
+        path.write_text(json.dumps({"status": sched.status, "message": result["message"],
+                                    "time": sched.failure_time}, indent=2) + "\n")
+        return
+    from slidechain.stability import failure_surface as fsu
+
+    t_f = sched.failure_time
+    d = run_dir(outdir, t_f)
+    ssr = json.loads((d / "summary.json").read_text())
+    f = snaps.at(t_f)
+    rec = fsu.analyse_failure(d / "mechanism.vtu", mesh_dir / "mesh.msh",
+                              np.asarray(scene.section.surface, float), outdir,
+                              psi=f["psi"], theta=f["theta"], S=f["S"], time=t_f,
+                              fs=sched.fs[sched.times.index(t_f)],
+                              srf_failed=ssr.get("srf_first_failed"),
+                              mass_vtu=d / "failed_mass.vtu")
+    rec["status"] = "failed"
+    rec["rain_onset_s"] = result["rain_onset_s"]
+    path.write_text(json.dumps(rec, indent=2) + "\n")
+
+
+def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
+    """F_S(t) of the scene over its infiltration series (module docstring); returns the
+    schedule's summary (also ``schedule.json``)."""
+    ig.check_mesh(mesh_dir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    snaps = Snapshots(infil)
+    clear_outputs(outdir)
+    v = View(scene)
+    num = v.stability
+    rain = [r.start for r in v.rainfall if r.intensity > 0]
+    t_end = v.time.end
+    t_rain = min(rain) if rain else 0.0
+    grid = [float(g) for g in np.linspace(min(t_rain, t_end), t_end, num.scan_times)]
+    t_run = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
+        an = Analyses(scene, mesh_dir, outdir, snaps, grid, pool)
+        sched = fs_schedule.schedule(an.evaluate, 0.0, min(t_rain, t_end), t_end,
+                                     num.scan_times, num.time_tolerance,
+                                     state=an.state, state_rtol=num.state_tolerance,
+                                     scan_times=grid)
+        an.drain()
+    elapsed = time.perf_counter() - t_run
+    an.bar.close()
+    write_table(outdir / "fs_vs_time.csv", sched, an.rows)
+    rows = an.rows
     result = {
         "status": sched.status,
         "failure_time_s": sched.failure_time,
@@ -280,7 +294,7 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
         "rain_onset_s": t_rain if rain else None,
         "ssr_runs": int(sum(sched.computed)),
         "reused": int(len(sched.computed) - sum(sched.computed)),
-        "resumed": len(resumed),
+        "resumed": len(an.resumed),
         "criterion": next(iter(rows.values()))["criterion"] if rows else None,
         "wall_s": float(sum(r["wall_s"] for r in rows.values())),
         "elapsed_s": elapsed,
@@ -295,24 +309,5 @@ def run(scene: dict, mesh_dir: Path, infil: Path, outdir: Path) -> dict:
                              "geometry and the strength parameters")
     (outdir / "schedule.json").write_text(json.dumps(result, indent=2) + "\n")
     shutil.rmtree(outdir / RESUME_DIR, ignore_errors=True)   # complete: nothing left to resume
-    failure = outdir / "failure.json"
-    if sched.status == "failed":
-        from slidechain.stability import failure_surface as fsu
-
-        t_f = sched.failure_time
-        d = run_dir(outdir, t_f)
-        ssr = json.loads((d / "summary.json").read_text())
-        f = snaps.at(t_f)
-        rec = fsu.analyse_failure(d / "mechanism.vtu", mesh_dir / "mesh.msh",
-                                  np.asarray(scene["section"]["surface"], float), outdir,
-                                  psi=f["psi"], theta=f["theta"], S=f["S"], time=t_f,
-                                  fs=sched.fs[sched.times.index(t_f)],
-                                  srf_failed=ssr.get("srf_first_failed"),
-                                  mass_vtu=d / "failed_mass.vtu")
-        rec["status"] = "failed"
-        rec["rain_onset_s"] = result["rain_onset_s"]
-        failure.write_text(json.dumps(rec, indent=2) + "\n")
-    else:
-        failure.write_text(json.dumps({"status": sched.status, "message": result["message"],
-                                       "time": sched.failure_time}, indent=2) + "\n")
+    write_failure(outdir / "failure.json", v, mesh_dir, outdir, snaps, sched, result)
     return result

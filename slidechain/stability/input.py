@@ -32,9 +32,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-G = 9.81          # m/s2, gravity used for unit weights (docs/stability.md)
-RHO_W = 1000.0    # kg/m3, water density
-GAMMA_W = RHO_W * G
+from slidechain.core.physics import GAMMA_W, G, RHO_WATER
+
 
 FIXITY = {"base": (1, 1), "left": (1, 0), "right": (1, 0), "surface": (0, 0)}
 
@@ -86,7 +85,7 @@ def write_input(path: Path, scene: Mapping, tags: Mapping, field_path: str | Non
 
 def unit_weight(dry_density: np.ndarray, theta: np.ndarray) -> np.ndarray:
     """Total unit weight (N/m3) = (rho_d + theta rho_w) g."""
-    return (np.asarray(dry_density, float) + np.asarray(theta, float) * RHO_W) * G
+    return (np.asarray(dry_density, float) + np.asarray(theta, float) * RHO_WATER) * G
 
 
 SUCTION_STRESS = ("effective_saturation", "saturation", "none")

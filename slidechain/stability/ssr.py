@@ -21,8 +21,6 @@ from __future__ import annotations
 import copy
 import json
 import os
-import shutil
-import subprocess
 import time
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -30,15 +28,9 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from slidechain.stability import input as si
-from slidechain.core.tools import ROOT, apply_env
+from slidechain.core.tools import FREEFEM, ROOT, apply_env, run_tool
 
 SSR_EDP = ROOT / "freefem" / "ssr.edp"
-FREEFEM = "FreeFem++-nw"
-
-
-def freefem_available() -> bool:
-    """True when the FreeFEM binary is on PATH."""
-    return shutil.which(FREEFEM) is not None
 
 
 SINGLE_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "MKL_NUM_THREADS",
@@ -49,7 +41,8 @@ def run_ssr(mesh: Path, input_file: Path, outdir: Path, numerics: Mapping | None
             extra: Sequence[str] = (), log: Path | None = None, timeout: float = 3600,
             on_line=None) -> dict:
     """Run ``freefem/ssr.edp`` once (search inside); return its summary.json plus the curve.
-    ``on_line``: a callable given each output line as it comes (progress; no time-out then)."""
+    ``on_line``: a callable given each output line as it comes (progress); ``log``: the
+    command and its output, streamed."""
     apply_env()
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -62,24 +55,9 @@ def run_ssr(mesh: Path, input_file: Path, outdir: Path, numerics: Mapping | None
     for var in SINGLE_THREAD_VARS:
         env[var] = "1"
     t0 = time.perf_counter()
-    if on_line is None:
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
-    else:
-        out: list[str] = []
-        with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              bufsize=1, env=env) as p:
-            try:
-                for line in p.stdout:
-                    out.append(line)
-                    on_line(line)
-            except BaseException:
-                p.kill()
-                raise
-        proc = subprocess.CompletedProcess(cmd, p.returncode, "".join(out), "")
+    proc = run_tool(cmd, log=log, on_line=on_line, env=env, timeout=timeout)
     wall = time.perf_counter() - t0
-    text = proc.stdout + proc.stderr
-    if log is not None:
-        Path(log).write_text(" ".join(cmd) + "\n" + text)
+    text = proc.stdout
     if proc.returncode != 0 or not (outdir / "summary.json").exists():
         raise RuntimeError(f"ssr.edp failed (exit {proc.returncode}):\n{text[-3000:]}")
     summary = json.loads((outdir / "summary.json").read_text())

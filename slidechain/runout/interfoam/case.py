@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import os
 import shutil
-import subprocess
 from pathlib import Path
 
-from slidechain.core.tools import ROOT  # noqa: E402
+from slidechain.core import tools
+from slidechain.core.tools import ROOT
 TEMPLATE = ROOT / "openfoam_case" / "template"
 LIBRARY = ROOT / "build" / "openfoam" / "libslidechainRheology.so"
 
@@ -29,10 +29,10 @@ def foam_env() -> dict[str, str]:
 
 def set_entry(case: Path, dictionary: str, entry: str, value: str) -> None:
     """``foamDictionary -entry ENTRY -set VALUE`` on one of the case's dictionaries."""
-    r = subprocess.run(["foamDictionary", "-case", str(case), "-entry", entry, "-set", value,
-                        str(case / dictionary)], capture_output=True, text=True, env=foam_env())
+    r = tools.run_tool(["foamDictionary", "-case", case, "-entry", entry, "-set", value, case / dictionary],
+                       env=foam_env())
     if r.returncode != 0:
-        raise FoamError(f"foamDictionary {dictionary}/{entry} = {value}: {r.stderr[-800:]}")
+        raise FoamError(f"foamDictionary {dictionary}/{entry} = {value}: {r.stdout[-800:]}")
 
 
 def prepare(case: Path, settings: dict[str, dict[str, str]]) -> Path:
@@ -50,12 +50,11 @@ def prepare(case: Path, settings: dict[str, dict[str, str]]) -> Path:
     return case
 
 
-def run_tool(case: Path, tool: str, *args: str) -> None:
-    log = case / f"log.{tool}"
-    with open(log, "w") as fh:
-        r = subprocess.run([tool, "-case", str(case), *args], stdout=fh, stderr=subprocess.STDOUT,
-                           env=foam_env())
-    text = log.read_text()
+def run_foam(case: Path, tool: str, *args: str) -> None:
+    """Run an OpenFOAM utility or solver on the case; log.<tool> in the case; FoamError on a
+    non-zero exit, FOAM FATAL or a NaN in the solver's time loop."""
+    r = tools.run_tool([tool, "-case", case, *args], log=case / f"log.{tool}", env=foam_env())
+    text = r.stdout
     if r.returncode != 0 or "FOAM FATAL" in text:
         raise FoamError(f"{tool} failed in {case} (exit {r.returncode}):\n{text[-2000:]}")
     if tool == "interFoam" and ("nan" in text.split("Starting time loop")[-1].lower()):
@@ -67,7 +66,7 @@ def run(case: Path) -> None:
     if not LIBRARY.exists():
         raise FoamError(f"{LIBRARY} is missing: run `make setup` (tools/build_openfoam_lib.sh)")
     for tool in ("blockMesh", "setFields", "interFoam"):
-        run_tool(case, tool)
+        run_foam(case, tool)
 
 
 def time_dirs(case: Path) -> list[str]:

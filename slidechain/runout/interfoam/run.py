@@ -53,17 +53,16 @@ from pathlib import Path
 
 import numpy as np
 
+from slidechain.core.tables import read_array
 from slidechain.runout.interfoam import case as fc
 from slidechain.runout.interfoam import io as foam_io
 from slidechain.core.tools import apply_env
-from slidechain.runout.transition import RHO_WATER, SCALED_COEFFS, inside_polygon
+from slidechain.core.geometry import inside_polygon
+from slidechain.core.physics import bulk_density
+from slidechain.runout.transition import SCALED_COEFFS
 
 WRITES = 20               # field writes over the run
 VOLUME_TOLERANCE = 1e-2   # mass-balance error (final + out - initial) / initial that counts as a breach
-
-
-def read_csv(path: Path) -> np.ndarray:
-    return np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
 
 
 def box_mesh(x0: float, x1: float, y0: float, y1: float, h: float) -> str:
@@ -139,8 +138,8 @@ def prepare(transition: Path, rheology: str, outdir: Path, scene_path: Path,
     spec = json.loads(case_file.read_text())
     failure = json.loads(failure_path.read_text())
     scene = json.loads(scene_path.read_text())
-    terrain = read_csv(rdir / spec["walls"]["terrain"])
-    parts = read_csv(rdir / spec["particles"])
+    terrain = read_array(rdir / spec["walls"]["terrain"])
+    parts = read_array(rdir / spec["particles"])
     poly = np.asarray(failure["failed_polygon"], float)
     if np.any(np.diff(terrain[:, 0]) <= 0):
         i = int(np.flatnonzero(np.diff(terrain[:, 0]) <= 0)[0])
@@ -160,7 +159,7 @@ def prepare(transition: Path, rheology: str, outdir: Path, scene_path: Path,
     # particles carry the polygon's mass); the interFoam slide fills the polygon: true values
     scale = float(rec.get("mass_scale", 1.0))
     dens = spec["density"]
-    rho_b = (1 - dens["porosity"]) * dens["rho_p"] / scale + dens["porosity"] * parts[:, 2] * RHO_WATER
+    rho_b = bulk_density(parts[:, 2], dens["porosity"], dens["rho_p"] / scale)
     rho = float(np.mean(rho_b))
     # runout.interfoam_end_time (transition.json), else the SPH case's end time
     end = float(rec.get("interfoam_end_time_s") or spec["end_time"])
@@ -178,19 +177,19 @@ def prepare(transition: Path, rheology: str, outdir: Path, scene_path: Path,
     y0 = float(ty.min())
     y1 = float(max(ty.max(), poly[:, 1].max())) + H
     (case / "system" / "blockMeshDict").write_text(box_mesh(x0, x1, y0, y1, h))
-    fc.run_tool(case, "blockMesh")
-    fc.run_tool(case, "postProcess", "-func", "writeCellCentres", "-time", "0")
+    fc.run_foam(case, "blockMesh")
+    fc.run_foam(case, "postProcess", "-func", "writeCellCentres", "-time", "0")
     c0 = foam_io.read_internal_field(case / "0" / "C")
     keep = np.flatnonzero(c0[:, 1] > np.interp(c0[:, 0], terrain[:, 0], terrain[:, 1]))
     for f in ("C", "Cx", "Cy", "Cz"):
         (case / "0" / f).unlink()
     write_cell_set(case, "aboveTerrain", keep)
-    fc.run_tool(case, "subsetMesh", "aboveTerrain", "-patch", "bed", "-overwrite")
-    fc.run_tool(case, "postProcess", "-func", "writeCellCentres", "-time", "0")
-    fc.run_tool(case, "postProcess", "-func", "writeCellVolumes", "-time", "0")
+    fc.run_foam(case, "subsetMesh", "aboveTerrain", "-patch", "bed", "-overwrite")
+    fc.run_foam(case, "postProcess", "-func", "writeCellCentres", "-time", "0")
+    fc.run_foam(case, "postProcess", "-func", "writeCellVolumes", "-time", "0")
     ncells = len(keep)
     cx = foam_io.read_internal_field(case / "0" / "C")
-    alpha = inside_polygon(poly, cx[:, :2]).astype(float)
+    alpha = inside_polygon(cx[:, :2], poly).astype(float)
     if alpha.sum() == 0:
         raise ValueError(f"no cell centre of the {h} m mesh lies in the failed polygon")
     from scipy.spatial import cKDTree
@@ -244,7 +243,7 @@ def run(transition: Path, rheology: str, outdir: Path, scene: Path, failure: Pat
     t0 = time.perf_counter()
     case, info = prepare(transition, rheology, outdir, scene, failure)
     t1 = time.perf_counter()
-    fc.run_tool(case, "interFoam")
+    fc.run_foam(case, "interFoam")
     wall = time.perf_counter() - t1
     C = foam_io.read_internal_field(case / "0" / "C")
     # V is written `uniform` when every cell has the same volume (a staircase of whole cells)
