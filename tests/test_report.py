@@ -13,6 +13,7 @@ import re
 import numpy as np
 import pytest
 
+from slidechain.core.tables import read_columns
 from slidechain.report import summary as rp
 
 VERSIONS = {"FreeFEM": "test"}   # tool_versions() is checked once, on its own
@@ -84,7 +85,7 @@ def test_report_gives_the_runout_of_every_rheology_and_solver(wet_report):
         assert line in md, line
         assert f"runout L, {solver} {law} | {rp.fmt(r['runout_L_m'])} m" in md
     # the SPH's peak KE time read back from its series
-    s = rp._series(d / "runout" / f"sph_{scene['runout']['rheologies'][0]}" / "series.csv")
+    s = read_columns(d / "runout" / f"sph_{scene['runout']['rheologies'][0]}" / "series.csv")
     r = rows[("SPH", scene["runout"]["rheologies"][0])]
     assert r["peak_ke_time_s"] == float(s["t"][s["kinetic_energy"].argmax()])
 

@@ -132,8 +132,8 @@ def _uninterrupted(work: Path) -> dict:
     ref.mkdir()
     (ref / "scene.json").write_text(json.dumps(scene, indent=2, sort_keys=True) + "\n")
     py = str(work / ".venv" / "bin" / "python")
-    for args in (["slidechain.mesh.slope", "scene.yaml", "reference/mesh"],
-                 ["slidechain.infiltration.solve", "reference/scene.json", "reference/mesh",
+    for args in (["slidechain", "mesh_slope", "scene.yaml", "reference/mesh"],
+                 ["slidechain", "solve_richards", "reference/scene.json", "reference/mesh",
                   "reference/infiltration"]):
         subprocess.run([py, "-m", *args], cwd=work, env=_env(), check=True, capture_output=True)
     return _numbers(ref)
@@ -228,8 +228,8 @@ def _on_full_disk(folder: Path, size: str, cmd: list[str], cwd: Path) -> subproc
                           cwd=cwd, env=_env(), capture_output=True, text=True, timeout=120)
 
 
-@pytest.mark.parametrize("stage,size", [("mesh", "40k"), ("infiltration", "30k")])
-def test_full_disk_is_one_line(stage, size, work, tmp_path):
+@pytest.mark.parametrize("stage,rule,size", [("mesh", "mesh_slope", "40k"), ("infiltration", "solve_richards", "30k")])
+def test_full_disk_is_one_line(stage, rule, size, work, tmp_path):
     """A real ENOSPC: the stage writes its folder on a tmpfs that fills up."""
     if shutil.which("unshare") is None:
         pytest.skip("unshare (util-linux) missing")
@@ -251,7 +251,7 @@ def test_full_disk_is_one_line(stage, size, work, tmp_path):
     assert r.returncode == 1, r.stdout + r.stderr
     lines = r.stderr.splitlines()
     assert len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
-    assert lines[0].startswith(f"{stage}: {tmp_path / 'full' / stage}/"), lines[0]
+    assert lines[0].startswith(f"{rule}: {tmp_path / 'full' / stage}/"), lines[0]
     assert "No space left on device (the disk is full" in lines[0], lines[0]
 
 
