@@ -18,7 +18,8 @@ add_library(slidechain_sph
   src/case.cpp
   src/solver.cpp
   src/wall_guard.cpp
-  src/output.cpp)
+  src/output.cpp
+  src/time_loop.cpp)
 target_include_directories(slidechain_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(slidechain_sph PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(slidechain_sph PRIVATE -Wall -Wextra -fno-math-errno)

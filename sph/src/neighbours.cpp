@@ -70,6 +70,117 @@ void CellList::points_sorted() {
   for (size_t k = 0; k < n; ++k) order_[k] = static_cast<int32_t>(k);
 }
 
+bool VerletLists::stale(const Grid& g, const double* x, const double* y, size_t n, const WorkPool& pool) const {
+  if (!valid_ || xb_.size() != n) return true;
+  if (skin_ <= 0) return true;
+  const double lim2 = 0.25 * skin_ * skin_;
+  const size_t nch = WorkPool::chunks(n, kStream);
+  std::vector<char> far(nch, 0);
+  pool.run(n, kStream, [&](size_t b_, size_t e_, size_t ch, int) {
+    double d2 = 0;
+    for (size_t i = b_; i < e_; ++i) {
+      const double ex = g.wrap_dx(x[i] - xb_[i]), ey = y[i] - yb_[i];
+      d2 = std::max(d2, ex * ex + ey * ey);
+    }
+    far[ch] = d2 > lim2;
+  });
+  for (char c : far)
+    if (c) return true;
+  return false;
+}
+
+void VerletLists::build(const Grid& g, const CellList& fluid, const double* fx, const double* fy, size_t n,
+                        const CellList& walls, const double* wx, const double* wy, double R, const WorkPool& pool) {
+  // a relative margin far above the rounding of r^2 keeps the "within R at every step" guarantee
+  const double Rf = R + skin_, Rw = R + 0.5 * skin_;
+  const double RF2 = Rf * Rf * (1.0 + 1e-9), RW2 = Rw * Rw * (1.0 + 1e-9);
+  const int32_t* fstart = fluid.cell_start().data();
+  const int32_t* wstart = walls.cell_start().data();
+  const int32_t* fcell = fluid.cell_of().data();
+  const int nx = g.nx, ny = g.ny;
+  const bool per = g.periodic_x;
+  const int reach = g.reach;
+  // Candidate cell runs around cell (cx, cy): one contiguous run of cells per row (single cells
+  // when periodic); c0[r]..c1[r] are cell indices.
+  auto ranges = [&](int cx, int cy, int* c0, int* c1) {
+    int nr = 0;
+    for (int jy = cy - reach; jy <= cy + reach; ++jy) {
+      if (jy < 0 || jy >= ny) continue;
+      if (!per) {
+        c0[nr] = jy * nx + std::max(cx - reach, 0);
+        c1[nr] = jy * nx + std::min(cx + reach, nx - 1);
+        ++nr;
+      } else {
+        for (int k = -reach; k <= reach; ++k) {
+          const int c = jy * nx + ((cx + k) % nx + nx) % nx;
+          c0[nr] = c; c1[nr] = c;
+          ++nr;
+        }
+      }
+    }
+    return nr;
+  };
+  // Branch-free compaction of the candidates (a kept one advances the write position; the spare
+  // slot at the end of each list absorbs writes beyond the capacity, which is then raised).
+  for (;;) {
+    const int sf = cap_ff_ + 1, sw = cap_fw_ + 1;
+    ff_.resize(n * sf);
+    fw_.resize(n * sw);
+    nff_.resize(n);
+    nfw_.resize(n);
+    const size_t nch = WorkPool::chunks(n, kChunk);
+    chunk_max_.assign(2 * nch, 0);
+    pool.run(n, kChunk, [&](size_t b_, size_t e_, size_t ch, int) {
+      int mff = 0, mfw = 0;
+      const int capf = cap_ff_, capw = cap_fw_;
+      for (size_t i = b_; i < e_; ++i) {
+        const double xi = fx[i], yi = fy[i];
+        const int c = fcell[i];
+        const int cy = c / nx, cx = c - cy * nx;
+        int c0[25], c1[25];
+        const int nr = ranges(cx, cy, c0, c1);
+        const int ii = static_cast<int>(i);
+        int32_t* lf = &ff_[i * sf];
+        int cf = 0;
+        for (int r = 0; r < nr; ++r) {
+          for (int j = fstart[c0[r]], e = fstart[c1[r] + 1]; j < e; ++j) {
+            const double ddx = per ? g.wrap_dx(xi - fx[j]) : xi - fx[j], ddy = yi - fy[j];
+            lf[cf < capf ? cf : capf] = j;
+            cf += (ddx * ddx + ddy * ddy < RF2) & (j != ii);
+          }
+        }
+        int32_t* lw = &fw_[i * sw];
+        int cw = 0;
+        for (int r = 0; r < nr; ++r) {
+          for (int j = wstart[c0[r]], e = wstart[c1[r] + 1]; j < e; ++j) {
+            const double ddx = per ? g.wrap_dx(xi - wx[j]) : xi - wx[j], ddy = yi - wy[j];
+            lw[cw < capw ? cw : capw] = j;
+            cw += ddx * ddx + ddy * ddy < RW2;
+          }
+        }
+        nff_[i] = cf;
+        nfw_[i] = cw;
+        mff = std::max(mff, cf);
+        mfw = std::max(mfw, cw);
+      }
+      chunk_max_[2 * ch] = mff;
+      chunk_max_[2 * ch + 1] = mfw;
+    });
+    int maxff = 0, maxfw = 0;
+    for (size_t ch = 0; ch < nch; ++ch) {
+      maxff = std::max(maxff, chunk_max_[2 * ch]);
+      maxfw = std::max(maxfw, chunk_max_[2 * ch + 1]);
+    }
+    if (maxff <= cap_ff_ && maxfw <= cap_fw_) break;
+    cap_ff_ = std::max(cap_ff_, maxff + 8);
+    cap_fw_ = std::max(cap_fw_, maxfw + 8);
+  }
+  xb_.assign(fx, fx + n);
+  yb_.assign(fy, fy + n);
+  valid_ = true;
+  ++builds_;
+}
+
 std::vector<std::pair<int, int>> cell_list_pairs(const Grid& g, const double* x, const double* y,
                                                  size_t n, double radius) {
   CellList cl;

@@ -14,13 +14,6 @@ constexpr size_t kBlock = 2048;
 // 5 us (OMP_WAIT_POLICY=PASSIVE, measured on the 2-core machine), i.e. some 4000 elements of a
 // streaming loop but only ~200 particles of a loop over neighbours.
 constexpr size_t kParallelMin = 4096;
-// The step's loops run on a WorkPool (pool.hpp) in chunks claimed one at a time: 64 particles
-// of a loop over neighbours (~10 us of work), 4096 elements of a streaming loop (shorter loops
-// run on the calling thread alone). Every particle writes only its own results (gather) and
-// reductions are combined per chunk in chunk order, so the output does not depend on the
-// thread count or on which thread ran which chunk.
-constexpr size_t kChunk = 64;
-constexpr size_t kStream = 4096;
 // Verlet skin as a fraction of the support radius R (measured: see README)
 constexpr double kSkin = 0.2;
 
@@ -62,7 +55,6 @@ Solver::Solver(const Case& c, const InputParticles& in)
     : c_(c), kernel_(c.h_factor * c.dx), dx_(c.dx), pool_(std::make_unique<WorkPool>()) {
   r2buf_.resize(pool_->threads());
   R_ = kernel_.support();
-  skin_ = kSkin * R_;
   eta2_ = 0.01 * kernel_.h * kernel_.h;
   const double g = std::hypot(c_.gx, c_.gy);
   // fluid particles
@@ -143,14 +135,16 @@ Solver::Solver(const Case& c, const InputParticles& in)
     const double margin = 0.5 * std::max(b[1] - b[0], b[3] - b[2]) + 2 * R_;
     dom[0] = b[0] - margin; dom[1] = b[1] + margin; dom[2] = b[2] - margin; dom[3] = b[3] + margin;
   }
+  double skin = kSkin * R_;
   if (c_.periodic_x) {
     dom[0] = c_.periodic_x0; dom[1] = c_.periodic_x1;
     // a short period limits the skin: the 5 x 5 block needs at least 5 cells of (R + skin) / 2
-    skin_ = std::max(0.0, std::min(skin_, 0.999 * 0.4 * (dom[1] - dom[0]) - R_));
+    skin = std::max(0.0, std::min(skin, 0.999 * 0.4 * (dom[1] - dom[0]) - R_));
   }
+  verlet_.set_skin(skin);
   c_.domain[0] = dom[0]; c_.domain[1] = dom[1]; c_.domain[2] = dom[2]; c_.domain[3] = dom[3];
   // half-size cells (5 x 5 block) of the Verlet radius R + skin
-  grid_ = Grid::make(dom[0], dom[1], dom[2], dom[3], R_ + skin_, c_.periodic_x, 2);
+  grid_ = Grid::make(dom[0], dom[1], dom[2], dom[3], R_ + skin, c_.periodic_x, 2);
   wall_cells_.build(grid_, w_.x.data(), w_.y.data(), nw);
   if (c_.wall_clearance > 0 && !c_.polylines.empty() && !c_.periodic_x)
     guard_.build(c_.polylines, R_, dom[0], dom[1], dom[2], dom[3]);
@@ -183,7 +177,7 @@ void Solver::remove_escaped() {
     ++k;
   }
   if (k != n) {
-    verlet_valid_ = false;  // indices changed
+    verlet_.invalidate();  // indices changed
     removed_ += static_cast<long>(n - k);
     for (auto* a : {&f_.x, &f_.y, &f_.u, &f_.v, &f_.rho, &f_.p, &f_.mu, &f_.gd, &f_.S, &f_.rho0, &f_.m, &f_.ax,
                     &f_.ay, &f_.drho, &f_.V, &f_.P, &f_.rr})
@@ -192,31 +186,8 @@ void Solver::remove_escaped() {
   }
 }
 
-// Verlet (neighbour) lists with a skin: every fluid particle keeps the fluid within R + skin and
-// the walls within R + skin/2 (walls do not move) of its position at the last build. Until some
-// fluid particle has moved more than skin/2 from there, every pair closer than R is in those
-// lists (|r_ij| grows by at most the two displacements), so each step only filters the stored
-// candidates; the cell-list search (and the re-sort of the fluid by cell) runs at rebuilds only.
-bool Solver::verlet_stale() const {
-  const size_t n = f_.size();
-  if (!verlet_valid_ || xb_.size() != n) return true;
-  if (skin_ <= 0) return true;
-  const double lim2 = 0.25 * skin_ * skin_;
-  const size_t nch = WorkPool::chunks(n, kStream);
-  std::vector<char> far(nch, 0);
-  pool_->run(n, kStream, [&](size_t b_, size_t e_, size_t ch, int) {
-    double d2 = 0;
-    for (size_t i = b_; i < e_; ++i) {
-      const double ex = grid_.wrap_dx(f_.x[i] - xb_[i]), ey = f_.y[i] - yb_[i];
-      d2 = std::max(d2, ex * ex + ey * ey);
-    }
-    far[ch] = d2 > lim2;
-  });
-  for (char c : far)
-    if (c) return true;
-  return false;
-}
-
+// A rebuild of the Verlet lists: the fluid is re-sorted by cell first (the pair loops then walk
+// memory in order), then the lists are searched around the new positions.
 void Solver::build_verlet() {
   const size_t n = f_.size();
   fluid_cells_.build(grid_, f_.x.data(), f_.y.data(), n);
@@ -243,101 +214,11 @@ void Solver::build_verlet() {
     f_.id.swap(perm_tmp_);
     fluid_cells_.points_sorted();  // same buckets, now in place
   }
-  // a relative margin far above the rounding of r^2 keeps the "within R at every step" guarantee
-  const double Rf = R_ + skin_, Rw = R_ + 0.5 * skin_;
-  const double RF2 = Rf * Rf * (1.0 + 1e-9), RW2 = Rw * Rw * (1.0 + 1e-9);
-  const int32_t* fstart = fluid_cells_.cell_start().data();
-  const int32_t* wstart = wall_cells_.cell_start().data();
-  const int32_t* fcell = fluid_cells_.cell_of().data();
-  const int nx = grid_.nx, ny = grid_.ny;
-  const bool per = grid_.periodic_x;
-  const int reach = grid_.reach;
-  const double* fx = f_.x.data();
-  const double* fy = f_.y.data();
-  const double* wx = w_.x.data();
-  const double* wy = w_.y.data();
-  // Candidate cell runs around cell (cx, cy): one contiguous run of cells per row (single cells
-  // when periodic); c0[r]..c1[r] are cell indices.
-  auto ranges = [&](int cx, int cy, int* c0, int* c1) {
-    int nr = 0;
-    for (int jy = cy - reach; jy <= cy + reach; ++jy) {
-      if (jy < 0 || jy >= ny) continue;
-      if (!per) {
-        c0[nr] = jy * nx + std::max(cx - reach, 0);
-        c1[nr] = jy * nx + std::min(cx + reach, nx - 1);
-        ++nr;
-      } else {
-        for (int k = -reach; k <= reach; ++k) {
-          const int c = jy * nx + ((cx + k) % nx + nx) % nx;
-          c0[nr] = c; c1[nr] = c;
-          ++nr;
-        }
-      }
-    }
-    return nr;
-  };
-  // Branch-free compaction of the candidates (a kept one advances the write position; the spare
-  // slot at the end of each list absorbs writes beyond the capacity, which is then raised).
-  for (;;) {
-    const int sf = cap_vff_ + 1, sw = cap_vfw_ + 1;
-    vff_.resize(n * sf);
-    vfw_.resize(n * sw);
-    nvff_.resize(n);
-    nvfw_.resize(n);
-    const size_t nch = WorkPool::chunks(n, kChunk);
-    chunk_max_.assign(2 * nch, 0);
-    pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t ch, int) {
-      int mff = 0, mfw = 0;
-      const int capf = cap_vff_, capw = cap_vfw_;
-      for (size_t i = b_; i < e_; ++i) {
-        const double xi = fx[i], yi = fy[i];
-        const int c = fcell[i];
-        const int cy = c / nx, cx = c - cy * nx;
-        int c0[25], c1[25];
-        const int nr = ranges(cx, cy, c0, c1);
-        const int ii = static_cast<int>(i);
-        int32_t* lf = &vff_[i * sf];
-        int cf = 0;
-        for (int r = 0; r < nr; ++r) {
-          for (int j = fstart[c0[r]], e = fstart[c1[r] + 1]; j < e; ++j) {
-            const double ddx = per ? grid_.wrap_dx(xi - fx[j]) : xi - fx[j], ddy = yi - fy[j];
-            lf[cf < capf ? cf : capf] = j;
-            cf += (ddx * ddx + ddy * ddy < RF2) & (j != ii);
-          }
-        }
-        int32_t* lw = &vfw_[i * sw];
-        int cw = 0;
-        for (int r = 0; r < nr; ++r) {
-          for (int j = wstart[c0[r]], e = wstart[c1[r] + 1]; j < e; ++j) {
-            const double ddx = per ? grid_.wrap_dx(xi - wx[j]) : xi - wx[j], ddy = yi - wy[j];
-            lw[cw < capw ? cw : capw] = j;
-            cw += ddx * ddx + ddy * ddy < RW2;
-          }
-        }
-        nvff_[i] = cf;
-        nvfw_[i] = cw;
-        mff = std::max(mff, cf);
-        mfw = std::max(mfw, cw);
-      }
-      chunk_max_[2 * ch] = mff;
-      chunk_max_[2 * ch + 1] = mfw;
-    });
-    int maxff = 0, maxfw = 0;
-    for (size_t ch = 0; ch < nch; ++ch) {
-      maxff = std::max(maxff, chunk_max_[2 * ch]);
-      maxfw = std::max(maxfw, chunk_max_[2 * ch + 1]);
-    }
-    if (maxff <= cap_vff_ && maxfw <= cap_vfw_) break;
-    cap_vff_ = std::max(cap_vff_, maxff + 8);
-    cap_vfw_ = std::max(cap_vfw_, maxfw + 8);
-  }
+  verlet_.build(grid_, fluid_cells_, f_.x.data(), f_.y.data(), n, wall_cells_, w_.x.data(), w_.y.data(), R_,
+                *pool_);
   // the pair lists of a step are subsets of these: same capacity
-  stride_ff_ = cap_vff_ + 1;
-  stride_fw_ = cap_vfw_ + 1;
-  xb_ = f_.x;
-  yb_ = f_.y;
-  verlet_valid_ = true;
-  ++verlet_builds_;
+  stride_ff_ = verlet_.fluid_stride();
+  stride_fw_ = verlet_.wall_stride();
 }
 
 // The fluid pairs of particle i within R, from its Verlet candidates: branch-free filter (a kept
@@ -349,10 +230,10 @@ inline int Solver::fluid_row(size_t i, double* r2b) {
   const double* fy = f_.y.data();
   const double xi = fx[i], yi = fy[i], R2 = R_ * R_;
   const bool per = grid_.periodic_x;
-  const int32_t* lf = &vff_[i * stride_ff_];
+  const int32_t* lf = verlet_.fluid(i);
   PairF* pf = &ff_[i * stride_ff_];
   int cf = 0;
-  for (int k = 0, e = nvff_[i]; k < e; ++k) {
+  for (int k = 0, e = verlet_.fluid_count(i); k < e; ++k) {
     const int j = lf[k];
     const double ddx = per ? grid_.wrap_dx(xi - fx[j]) : xi - fx[j], ddy = yi - fy[j];
     const double r2 = ddx * ddx + ddy * ddy;
@@ -370,7 +251,7 @@ inline int Solver::fluid_row(size_t i, double* r2b) {
 // Wall pairs of the step from the Verlet candidates (the fluid pairs are filtered in
 // continuity_and_shear()), and the wall -> fluid lists.
 void Solver::build_neighbours() {
-  if (verlet_stale()) build_verlet();
+  if (verlet_.stale(grid_, f_.x.data(), f_.y.data(), f_.size(), *pool_)) build_verlet();
   const size_t n = f_.size();
   const double R2 = R_ * R_;
   const bool per = grid_.periodic_x;
@@ -398,10 +279,10 @@ void Solver::build_neighbours() {
     double* r2b = r2buf_[tid].data();
     for (size_t i = b_; i < e_; ++i) {
       const double xi = fx[i], yi = fy[i];
-      const int32_t* lw = &vfw_[i * sfw];
+      const int32_t* lw = verlet_.walls(i);
       PairF* pw = &fw_[i * sfw];
       int cw = 0;
-      for (int k = 0, e = nvfw_[i]; k < e; ++k) {
+      for (int k = 0, e = verlet_.wall_count(i); k < e; ++k) {
         const int j = lw[k];
         const double ddx = per ? grid_.wrap_dx(xi - wx[j]) : xi - wx[j], ddy = yi - wy[j];
         const double r2 = ddx * ddx + ddy * ddy;

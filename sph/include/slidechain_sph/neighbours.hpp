@@ -1,11 +1,14 @@
-// Cell-linked-list neighbour search (uniform grid of cells no smaller than the support radius,
-// particles bucketed by a stable counting sort). Optional periodicity in x (minimum image).
-// brute_force_pairs() is the O(N^2) reference the tests compare against.
+// Neighbour search: cell-linked lists (uniform grid of cells no smaller than the support
+// radius, particles bucketed by a stable counting sort) and, on top of them, the solver's Verlet
+// lists with a skin. Optional periodicity in x (minimum image). brute_force_pairs() is the
+// O(N^2) reference the tests compare against.
 #pragma once
 #include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>
+
+#include "slidechain_sph/pool.hpp"
 
 namespace slidechain::sph {
 
@@ -68,6 +71,46 @@ class CellList {
  private:
   Grid g_;
   std::vector<int32_t> order_, start_, cell_of_, fill_;
+};
+
+// Verlet (neighbour) lists with a skin: every fluid particle keeps the fluid within R + skin and
+// the walls within R + skin/2 (walls do not move) of its position at the last build. Until some
+// fluid particle has moved more than skin/2 from there, every pair closer than R is in those
+// lists (|r_ij| grows by at most the two displacements), so each step only filters the stored
+// candidates; the cell-list search runs at rebuilds only. Each particle's list has a fixed
+// capacity plus a spare slot (stride = capacity + 1), raised at a build when a list outgrows it.
+class VerletLists {
+ public:
+  void set_skin(double skin) { skin_ = skin; }
+  double skin() const { return skin_; }
+  // Forgets the lists (the particle indices changed): the next stale() is true.
+  void invalidate() { valid_ = false; }
+  // True when the lists must be rebuilt for these n fluid positions: never built, invalidated,
+  // another particle count, no skin, or some particle moved more than skin/2 since the build.
+  bool stale(const Grid& g, const double* x, const double* y, size_t n, const WorkPool& pool) const;
+  // Candidates of the n fluid points (fx, fy) among themselves and among the walls (wx, wy),
+  // R the support radius. Both cell lists must hold their points in cell order (after
+  // CellList::points_sorted for the fluid, built on sorted points for the walls), so that the
+  // positions in a cell's run are the point indices; candidates follow that order.
+  void build(const Grid& g, const CellList& fluid, const double* fx, const double* fy, size_t n,
+             const CellList& walls, const double* wx, const double* wy, double R, const WorkPool& pool);
+
+  int fluid_stride() const { return cap_ff_ + 1; }
+  int wall_stride() const { return cap_fw_ + 1; }
+  const int32_t* fluid(size_t i) const { return &ff_[i * fluid_stride()]; }
+  int fluid_count(size_t i) const { return nff_[i]; }
+  const int32_t* walls(size_t i) const { return &fw_[i * wall_stride()]; }
+  int wall_count(size_t i) const { return nfw_[i]; }
+  long builds() const { return builds_; }
+
+ private:
+  double skin_ = 0;
+  int cap_ff_ = 64, cap_fw_ = 40;
+  std::vector<int32_t> ff_, fw_, nff_, nfw_;
+  std::vector<double> xb_, yb_;  // the fluid positions at the last build
+  bool valid_ = false;
+  long builds_ = 0;
+  std::vector<int> chunk_max_;   // per chunk: longest lists
 };
 
 // All pairs (i, j), i != j, with |r_i - r_j| < radius, using the cell list; sorted.

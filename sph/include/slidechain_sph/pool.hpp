@@ -42,4 +42,12 @@ class WorkPool {
   int threads_;
 };
 
+// The step's loops (solver.cpp, the Verlet lists of neighbours.cpp) run on a WorkPool in chunks
+// claimed one at a time: 64 particles of a loop over neighbours (~10 us of work), 4096 elements
+// of a streaming loop (shorter loops run on the calling thread alone). Every particle writes
+// only its own results (gather) and reductions are combined per chunk in chunk order, so the
+// output does not depend on the thread count or on which thread ran which chunk.
+constexpr size_t kChunk = 64;
+constexpr size_t kStream = 4096;
+
 }  // namespace slidechain::sph

@@ -85,12 +85,11 @@ class Solver {
   // (i, wall) fluid-wall pairs, and how often the Verlet lists were built.
   std::vector<std::pair<int, int>> fluid_pairs() const;
   std::vector<std::pair<int, int>> wall_pairs() const;
-  long verlet_builds() const { return verlet_builds_; }
-  double verlet_skin() const { return skin_; }
+  long verlet_builds() const { return verlet_.builds(); }
+  double verlet_skin() const { return verlet_.skin(); }
 
  private:
   void build_neighbours();
-  bool verlet_stale() const;
   void build_verlet();
   int fluid_row(size_t i, double* r2b);
   void wall_velocity(const std::vector<double>& u, const std::vector<double>& v);
@@ -113,15 +112,11 @@ class Solver {
   FluidArrays f_;
   WallArrays w_;
   bool walls_have_normals_ = true;
-  // Verlet lists (candidates within R + skin of the positions xb_, yb_ at the last build;
-  // fixed capacity per particle) and the pair lists of the step (within R, same stride)
-  double skin_ = 0;
-  int cap_vff_ = 64, cap_vfw_ = 40, cap_wf_ = 48;
+  // Verlet lists (candidates within R + skin) and the pair lists of the step (within R; the
+  // fluid ones with the Verlet lists' stride, the wall -> fluid ones with their own)
+  VerletLists verlet_;
+  int cap_wf_ = 48;
   int stride_ff_ = 65, stride_fw_ = 41, stride_wf_ = 49;  // cap + 1 (a spare slot per list)
-  std::vector<int32_t> vff_, vfw_, nvff_, nvfw_;
-  std::vector<double> xb_, yb_;
-  bool verlet_valid_ = false;
-  long verlet_builds_ = 0;
   std::vector<PairF> ff_, fw_, wf_;
   std::vector<int32_t> nff_, nfw_, nwf_;
   std::vector<int32_t> active_walls_;
@@ -140,7 +135,6 @@ class Solver {
   std::vector<int32_t> perm_tmp_;
   std::unique_ptr<WorkPool> pool_;           // threads: OMP_NUM_THREADS (omp_get_max_threads())
   std::vector<std::vector<double>> r2buf_;   // per pool thread: r^2 of the candidates
-  std::vector<int> chunk_max_;               // per chunk: longest neighbour lists
 
  public:
   long removed() const { return removed_; }
