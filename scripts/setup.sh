@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(freefem++ libfreefem++ libfreefem++-dev libsuitesparse-dev openfoam libopenfoam g++ cmake ninja-build libgtest-dev
-              python3-venv)
+              nlohmann-json3-dev python3-venv)
 
 missing=()
 for p in "${APT_PACKAGES[@]}"; do

@@ -10,9 +10,9 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.2 REQUIRED)  # Debian nlohmann-json3-dev
 
 add_library(slidechain_sph
-  src/json.cpp
   src/rheology.cpp
   src/neighbours.cpp
   src/case.cpp
@@ -21,7 +21,7 @@ add_library(slidechain_sph
   src/output.cpp
   src/time_loop.cpp)
 target_include_directories(slidechain_sph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(slidechain_sph PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(slidechain_sph PUBLIC OpenMP::OpenMP_CXX PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(slidechain_sph PRIVATE -Wall -Wextra -fno-math-errno)
 
 add_executable(slidechain-sph app/main.cpp)
@@ -39,4 +39,5 @@ if(SLIDECHAIN_SPH_TESTS)
     target_link_libraries(test_${t} PRIVATE sph_test_cases GTest::gtest GTest::gtest_main)
     gtest_discover_tests(test_${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_WAIT_POLICY=PASSIVE;GOMP_SPINCOUNT=100000" DISCOVERY_TIMEOUT 30)
   endforeach()
+  target_link_libraries(test_determinism PRIVATE nlohmann_json::nlohmann_json)  # reads metrics.json back
 endif()

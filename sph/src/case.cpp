@@ -8,10 +8,12 @@
 #include <set>
 #include <sstream>
 
-#include "slidechain_sph/json.hpp"
+#include <nlohmann/json.hpp>
 
 namespace slidechain::sph {
 namespace {
+
+using Json = nlohmann::json;
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -31,7 +33,7 @@ class Reader {
   }
   bool has(const std::string& k) {
     used_.insert(k);
-    return obj_.has(k);
+    return obj_.contains(k);
   }
   const Json& get(const std::string& k) {
     used_.insert(k);
@@ -47,31 +49,32 @@ class Reader {
     }
     const Json& v = get(k);
     if (!v.is_number()) fail(full(k), "must be a number");
-    const double d = v.number();
-    if (!std::isfinite(d) || d < lo || d > hi || (lo_open && d == lo))
+    const double d = v.get<double>();
+    if (d < lo || d > hi || (lo_open && d == lo))
       fail(full(k), "= " + fmt(d) + " is out of range (" + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "])");
     return d;
   }
   bool boolean(const std::string& k, bool def) {
     if (!has(k)) return def;
     const Json& v = get(k);
-    if (!v.is_bool()) fail(full(k), "must be true or false");
-    return v.boolean();
+    if (!v.is_boolean()) fail(full(k), "must be true or false");
+    return v.get<bool>();
   }
   std::string choice(const std::string& k, const std::string& def, const std::vector<std::string>& allowed) {
     if (!has(k)) return def;
     const Json& v = get(k);
     if (!v.is_string()) fail(full(k), "must be a string");
-    if (std::find(allowed.begin(), allowed.end(), v.str()) == allowed.end()) {
+    const std::string& str = v.get_ref<const std::string&>();
+    if (std::find(allowed.begin(), allowed.end(), str) == allowed.end()) {
       std::string list;
       for (auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(full(k), "= '" + v.str() + "' is not one of: " + list);
+      fail(full(k), "= '" + str + "' is not one of: " + list);
     }
-    return v.str();
+    return str;
   }
   void finish() const {
-    for (auto& kv : obj_.object())
-      if (!used_.count(kv.first)) fail(full(kv.first), "is not a known key");
+    for (auto it = obj_.begin(); it != obj_.end(); ++it)
+      if (!used_.count(it.key())) fail(full(it.key()), "is not a known key");
   }
 
  private:
@@ -109,14 +112,20 @@ double parse_double(const std::string& s, const std::string& where) {
   return d;
 }
 
+// A file name of the case: a string without NUL (a \u0000 escape would cut the name short where
+// the operating system reads it).
+bool is_file_name(const Json& v) {
+  return v.is_string() && v.get_ref<const std::string&>().find('\0') == std::string::npos;
+}
+
 Polyline polyline_from_json(const Json& v, const std::string& key, const std::string& src) {
   Polyline pl;
   if (!v.is_array()) throw CaseError(src + ": key '" + key + "' must be an array of [x, y] points");
-  for (auto& pt : v.array()) {
-    if (!pt.is_array() || pt.array().size() != 2 || !pt.array()[0].is_number() || !pt.array()[1].is_number())
+  for (auto& pt : v) {
+    if (!pt.is_array() || pt.size() != 2 || !pt[0].is_number() || !pt[1].is_number())
       throw CaseError(src + ": key '" + key + "' must be an array of [x, y] points");
-    pl.x.push_back(pt.array()[0].number());
-    pl.y.push_back(pt.array()[1].number());
+    pl.x.push_back(pt[0].get<double>());
+    pl.y.push_back(pt[1].get<double>());
   }
   if (pl.x.size() < 2) throw CaseError(src + ": key '" + key + "' needs at least two points");
   return pl;
@@ -125,11 +134,18 @@ Polyline polyline_from_json(const Json& v, const std::string& key, const std::st
 }  // namespace
 
 Case parse_case(const std::string& text, const std::string& source, const std::string& base_dir) {
+  // Strict JSON (RFC 8259): nan, inf, hex numbers and numbers beyond the range of a double are
+  // parse errors, so every number below is finite; \u escapes are decoded to UTF-8.
   Json root;
   try {
     root = Json::parse(text);
-  } catch (const std::exception& e) {
-    throw CaseError(source + ": " + e.what());
+  } catch (const Json::exception& e) {
+    // what() is "[json.exception.<kind>.<id>] <message>": a syntax error's message starts with
+    // "parse error at line L, column C", a number too large for a double is an out_of_range
+    std::string w = e.what();
+    w = w.substr(w.find("] ") + 2);
+    if (w.rfind("parse error", 0) != 0) w = "parse error: " + w;
+    throw CaseError(source + ": JSON " + w);
   }
   Case c;
   c.source = source;
@@ -141,10 +157,10 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
   c.max_steps = static_cast<long>(r.num("max_steps", 0, 0, 1e12));
   if (r.has("gravity")) {
     const Json& g = r.get("gravity");
-    if (!g.is_array() || g.array().size() != 2 || !g.array()[0].is_number() || !g.array()[1].is_number())
+    if (!g.is_array() || g.size() != 2 || !g[0].is_number() || !g[1].is_number())
       r.fail("gravity", "must be [gx, gy] in m/s2");
-    c.gx = g.array()[0].number();
-    c.gy = g.array()[1].number();
+    c.gx = g[0].get<double>();
+    c.gy = g[1].get<double>();
   }
   c.sound_speed = r.num("sound_speed", 0, 0, inf);
   c.eos_gamma = r.num("eos_gamma", 7, 1, 7);
@@ -166,7 +182,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
   if (law.empty()) r.fail("rheology", "is missing (required)");
   c.rheology.law = parse_rheology_law(law);
   {
-    static const Json empty = Json::parse("{}");
+    static const Json empty = Json::object();
     const Json& co = r.has("rheology_coeffs") ? r.get("rheology_coeffs") : empty;
     Reader q(co, "rheology_coeffs.", source);
     RheologyParams& p = c.rheology;
@@ -221,11 +237,11 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     if (w.has("terrain")) {
       const Json& t = w.get("terrain");
       std::vector<std::string> files;
-      if (t.is_string()) files.push_back(t.str());
+      if (is_file_name(t)) files.push_back(t.get<std::string>());
       else if (t.is_array()) {
-        for (auto& e : t.array()) {
-          if (!e.is_string()) w.fail("walls.terrain", "must be a file name or a list of file names");
-          files.push_back(e.str());
+        for (auto& e : t) {
+          if (!is_file_name(e)) w.fail("walls.terrain", "must be a file name or a list of file names");
+          files.push_back(e.get<std::string>());
         }
       } else w.fail("walls.terrain", "must be a file name or a list of file names");
       for (auto& f : files) c.polylines.push_back(read_polyline(resolve(base_dir, f)));
@@ -233,7 +249,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     if (w.has("polylines")) {
       const Json& pls = w.get("polylines");
       if (!pls.is_array()) w.fail("walls.polylines", "must be a list of polylines");
-      for (auto& pl : pls.array()) c.polylines.push_back(polyline_from_json(pl, "walls.polylines", source));
+      for (auto& pl : pls) c.polylines.push_back(polyline_from_json(pl, "walls.polylines", source));
     }
     w.finish();
   }
@@ -242,19 +258,19 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
 
   if (r.has("periodic_x")) {
     const Json& p = r.get("periodic_x");
-    if (!p.is_array() || p.array().size() != 2 || !p.array()[0].is_number() || !p.array()[1].is_number() ||
-        !(p.array()[1].number() > p.array()[0].number()))
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number() ||
+        !(p[1].get<double>() > p[0].get<double>()))
       r.fail("periodic_x", "must be [x0, x1] with x1 > x0");
     c.periodic_x = true;
-    c.periodic_x0 = p.array()[0].number();
-    c.periodic_x1 = p.array()[1].number();
+    c.periodic_x0 = p[0].get<double>();
+    c.periodic_x1 = p[1].get<double>();
   }
   if (r.has("domain")) {
     const Json& d = r.get("domain");
-    if (!d.is_array() || d.array().size() != 4) r.fail("domain", "must be [xmin, xmax, ymin, ymax]");
+    if (!d.is_array() || d.size() != 4) r.fail("domain", "must be [xmin, xmax, ymin, ymax]");
     for (int k = 0; k < 4; ++k) {
-      if (!d.array()[k].is_number()) r.fail("domain", "must be [xmin, xmax, ymin, ymax]");
-      c.domain[k] = d.array()[k].number();
+      if (!d[k].is_number()) r.fail("domain", "must be [xmin, xmax, ymin, ymax]");
+      c.domain[k] = d[k].get<double>();
     }
     if (!(c.domain[1] > c.domain[0] && c.domain[3] > c.domain[2])) r.fail("domain", "must have xmax > xmin and ymax > ymin");
     c.has_domain = true;
@@ -267,12 +283,11 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     if (o.has("frame_times")) {
       const Json& ft = o.get("frame_times");
       if (!ft.is_array()) o.fail("output.frame_times", "must be a list of times (s)");
-      for (auto& e : ft.array()) {
-        if (!e.is_number() || !std::isfinite(e.number()) || e.number() < 0)
-          o.fail("output.frame_times", "must hold non-negative numbers (s)");
-        if (!c.frame_times.empty() && e.number() <= c.frame_times.back())
+      for (auto& e : ft) {
+        if (!e.is_number() || e.get<double>() < 0) o.fail("output.frame_times", "must hold non-negative numbers (s)");
+        if (!c.frame_times.empty() && e.get<double>() <= c.frame_times.back())
           o.fail("output.frame_times", "must be increasing");
-        c.frame_times.push_back(e.number());
+        c.frame_times.push_back(e.get<double>());
       }
     }
     c.series_interval = o.num("series_interval", 0, 0, inf);
@@ -295,8 +310,8 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
 
   if (r.has("particles")) {
     const Json& p = r.get("particles");
-    if (!p.is_string()) r.fail("particles", "must be a file name");
-    c.particles_file = resolve(base_dir, p.str());
+    if (!is_file_name(p)) r.fail("particles", "must be a file name");
+    c.particles_file = resolve(base_dir, p.get<std::string>());
   }
   r.finish();
   return c;

@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <map>
+
+#include <nlohmann/json.hpp>
 
 namespace slidechain::sph {
 
@@ -73,32 +76,55 @@ void write_deposit(const std::string& path, const Solver& s, double bin) {
   }
 }
 
-void write_metrics(const std::string& path, const Solver& s, const RunSummary& r, double pss) {
+std::string write_metrics(const std::string& path, const Solver& s, const RunSummary& r, double pss) {
+  nlohmann::ordered_json m;
+  m["steps"] = r.steps;
+  m["wall_time_s"] = r.wall_time_s;
+  m["particles"] = s.fluid().size();
+  m["wall_particles"] = s.walls().size();
+  m["removed_particles"] = s.removed();
+  m["wall_corrections"] = s.wall_corrections();
+  m["threads"] = omp_get_max_threads();
+  m["particle_steps_per_s"] = pss;
+  m["t_end"] = r.t_end;
+  m["front_initial"] = r.front_initial;
+  m["front_final"] = r.front_final;
+  m["front_mass_fraction"] = s.config().front_mass_fraction;
+  m["front_farthest_final"] = s.front_at(0.0);
+  m["runout"] = r.runout;
+  m["final_ke"] = r.ke_final;
+  m["peak_ke"] = r.ke_peak;
+  m["sound_speed"] = s.c0();
+  m["smoothing_length"] = s.h();
+  m["viscous_solver"] = s.config().viscous_solver == ViscousSolver::Implicit ? "implicit" : "explicit";
+  m["cg_iterations"] = r.cg_iterations;
+  m["stop_reason"] = r.stop_reason;
+  // nlohmann holds the document and writes keys, strings and integers; the doubles are written
+  // here as "%.10g", the text of the stream writer this replaced: nlohmann's dump would add
+  // ".0" to whole numbers and its Grisu2 digits are not always the shortest (753.5941823 came
+  // out as 753.5941823000001 for 0.1 % of random values rounded to 10 digits).
+  std::string text = "{", left_out;
+  for (auto it = m.begin(); it != m.end(); ++it) {
+    std::string value;
+    if (it.value().is_number_float()) {
+      const double d = it.value().get<double>();
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.10g", d);
+      if (!std::isfinite(d)) {  // JSON has no such number
+        left_out += (left_out.empty() ? "" : ", ") + it.key() + " = " + buf;
+        continue;
+      }
+      value = buf;
+    } else {
+      value = it.value().dump();
+    }
+    text += (text.size() > 1 ? ",\n  " : "\n  ") + nlohmann::json(it.key()).dump() + ": " + value;
+  }
+  text += "\n}\n";
   std::ofstream o(path);
   if (!o) throw std::runtime_error("cannot write " + path);
-  o << std::setprecision(10) << "{\n"
-    << "  \"steps\": " << r.steps << ",\n"
-    << "  \"wall_time_s\": " << r.wall_time_s << ",\n"
-    << "  \"particles\": " << s.fluid().size() << ",\n"
-    << "  \"wall_particles\": " << s.walls().size() << ",\n"
-    << "  \"removed_particles\": " << s.removed() << ",\n"
-    << "  \"wall_corrections\": " << s.wall_corrections() << ",\n"
-    << "  \"threads\": " << omp_get_max_threads() << ",\n"
-    << "  \"particle_steps_per_s\": " << pss << ",\n"
-    << "  \"t_end\": " << r.t_end << ",\n"
-    << "  \"front_initial\": " << r.front_initial << ",\n"
-    << "  \"front_final\": " << r.front_final << ",\n"
-    << "  \"front_mass_fraction\": " << s.config().front_mass_fraction << ",\n"
-    << "  \"front_farthest_final\": " << s.front_at(0.0) << ",\n"
-    << "  \"runout\": " << r.runout << ",\n"
-    << "  \"final_ke\": " << r.ke_final << ",\n"
-    << "  \"peak_ke\": " << r.ke_peak << ",\n"
-    << "  \"sound_speed\": " << s.c0() << ",\n"
-    << "  \"smoothing_length\": " << s.h() << ",\n"
-    << "  \"viscous_solver\": \""
-    << (s.config().viscous_solver == ViscousSolver::Implicit ? "implicit" : "explicit") << "\",\n"
-    << "  \"cg_iterations\": " << r.cg_iterations << ",\n"
-    << "  \"stop_reason\": \"" << r.stop_reason << "\"\n}\n";
+  o << text;
+  return left_out;
 }
 
 }  // namespace slidechain::sph

@@ -105,7 +105,8 @@ RunSummary Solver::run(const std::string& outdir, bool progress) {
     r.steps = steps_;
     r.wall_time_s = std::chrono::duration<double>(clock::now() - t0).count();
     r.t_end = t_;
-    if (write) write_metrics((fs::path(outdir) / "metrics.json").string(), *this, r, 0.0);
+    // the run has already failed: the values that are not finite are left out of metrics.json
+    if (write) (void)write_metrics((fs::path(outdir) / "metrics.json").string(), *this, r, 0.0);
     throw;
   }
   r.steps = steps_;
@@ -120,7 +121,10 @@ RunSummary Solver::run(const std::string& outdir, bool progress) {
     write_frame();
     write_row(ke);
     write_deposit((fs::path(outdir) / "deposit.csv").string(), *this, c_.deposit_bin > 0 ? c_.deposit_bin : dx_);
-    write_metrics((fs::path(outdir) / "metrics.json").string(), *this, r, pss);
+    const std::string metrics = (fs::path(outdir) / "metrics.json").string();
+    const std::string left_out = write_metrics(metrics, *this, r, pss);
+    // e.g. the front once every particle has left the domain (stop_reason no_particles)
+    if (!left_out.empty()) throw NumericalError(metrics + ": values that are not finite, left out: " + left_out);
   }
   if (progress)
     std::fprintf(stderr, "slidechain-sph: done, %s at t = %.4f s, %ld steps, %.2f s wall, %.2f Mps/s\n",

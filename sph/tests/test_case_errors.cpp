@@ -14,8 +14,10 @@ static std::string error_of(const std::string& json) {
   return "";
 }
 
+// the keys a valid case needs
+static const std::string ok = R"("dx": 0.05, "end_time": 1.0, "rheology": "newtonian", "rheology_coeffs": {"mu": 0.001})";
+
 TEST(CaseErrors, NamesTheKeyAndValue) {
-  const std::string ok = R"("dx": 0.05, "end_time": 1.0, "rheology": "newtonian", "rheology_coeffs": {"mu": 0.001})";
   EXPECT_EQ(error_of("{" + ok + "}"), "");
   EXPECT_NE(error_of(R"({"dx": 0.05, "end_time": 1, "rheology": "honey"})").find("key 'rheology' = 'honey'"), std::string::npos);
   EXPECT_NE(error_of(R"({"end_time": 1, "rheology": "newtonian", "rheology_coeffs": {"mu": 1}})").find("key 'dx' is missing"),
@@ -31,6 +33,30 @@ TEST(CaseErrors, NamesTheKeyAndValue) {
                 .find("rheology_coeffs.tau_y' = -3"),
             std::string::npos);
   EXPECT_NE(error_of("{ \"dx\": 0.05,, }").find("JSON parse error"), std::string::npos);
+}
+
+TEST(CaseErrors, StrictJson) {
+  // not JSON numbers (strtod would take each): a parse error naming the line and column
+  auto with_dx = [](const std::string& dx) {
+    return error_of(R"({"dx": )" + dx + R"(, "end_time": 1, "rheology": "newtonian", "rheology_coeffs": {"mu": 1}})");
+  };
+  for (const std::string bad : {"nan", "NaN", "inf", "-Infinity", "0x10", "+1", ".5", "05"}) {
+    const std::string e = with_dx(bad);
+    EXPECT_EQ(e.rfind("case.json: JSON parse error at line 1, column ", 0), 0u) << bad << ": " << e;
+  }
+  EXPECT_EQ(with_dx("1e400"), "case.json: JSON parse error: number overflow parsing '1e400'");
+  EXPECT_NE(error_of("{\n  \"dx\": nan}").find("at line 2, column"), std::string::npos);
+  EXPECT_NE(error_of("{" + ok + "} x").find("JSON parse error"), std::string::npos);
+  // \u escapes are decoded to UTF-8 (key names, choices, file names)
+  const Case c = parse_case("{" + ok + R"(, "viscous_solver": "expl\u0069cit", "particles": "d\u00e9p\u00f4t.csv"})",
+                            "case.json", "/cases");
+  EXPECT_EQ(c.viscous_solver, ViscousSolver::Explicit);
+  EXPECT_EQ(c.particles_file, "/cases/d\xc3\xa9p\xc3\xb4t.csv");
+  EXPECT_NE(error_of("{" + ok + R"(, "caf\u00e9": 1})").find("key 'caf\xc3\xa9' is not a known key"), std::string::npos);
+  // a lone surrogate is no character; \u0000 would cut a file name short
+  EXPECT_NE(error_of("{" + ok + R"(, "particles": "p\ud800.csv"})").find("JSON parse error"), std::string::npos);
+  EXPECT_NE(error_of("{" + ok + R"(, "particles": "p.csv\u0000.txt"})").find("key 'particles' must be a file name"),
+            std::string::npos);
 }
 
 TEST(CaseErrors, ParsesAFullCase) {

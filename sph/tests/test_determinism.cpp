@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "cases.hpp"
 
 using namespace slidechain::sph;
@@ -56,5 +58,32 @@ TEST(Determinism, NonFiniteStateStopsTheRun) {
   EXPECT_THROW(s.run(out.string(), false), NumericalError);
   const std::string m = slurp(out / "metrics.json");
   EXPECT_NE(m.find("\"stop_reason\": \"nan\""), std::string::npos);
+  // still valid JSON: the kinetic energy, NaN from the first step, is left out
+  const auto j = nlohmann::json::parse(m);
+  EXPECT_FALSE(j.contains("peak_ke"));
+  EXPECT_EQ(j.at("steps"), 0);
+  fs::remove_all(out);
+}
+
+TEST(Determinism, NonFiniteMetricFailsTheRun) {
+  // every particle outside the domain: no front, so front_* and runout are NaN
+  auto b = cases::dam_break(0.1, 0.05);
+  b.c.has_domain = true;
+  b.c.domain[0] = 10; b.c.domain[1] = 11; b.c.domain[2] = 10; b.c.domain[3] = 11;
+  Solver s(b.c, b.in);
+  const fs::path out = fs::temp_directory_path() / ("slidechain_sph_nofront_" + std::to_string(::getpid()));
+  std::string what;
+  try {
+    s.run(out.string(), false);
+  } catch (const NumericalError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("metrics.json: values that are not finite, left out: front_initial = nan"), std::string::npos)
+      << what;
+  EXPECT_NE(what.find("runout = nan"), std::string::npos) << what;
+  const auto j = nlohmann::json::parse(slurp(out / "metrics.json"));
+  EXPECT_EQ(j.at("stop_reason"), "no_particles");
+  EXPECT_FALSE(j.contains("front_final"));
+  EXPECT_EQ(j.at("t_end"), 0);
   fs::remove_all(out);
 }

@@ -10,6 +10,9 @@ namespace slidechain::sph {
 void write_vtu(const std::string& path, const Solver& s);
 // Free-surface height against x in bins of width `bin`: x, surface, base, thickness, count.
 void write_deposit(const std::string& path, const Solver& s, double bin);
-void write_metrics(const std::string& path, const Solver& s, const RunSummary& r, double particle_steps_per_s);
+// metrics.json (numbers with 10 significant digits). A value that is not finite has no JSON
+// form and is left out: returns those keys as "key = value, ..." (empty when there are none).
+[[nodiscard]] std::string write_metrics(const std::string& path, const Solver& s, const RunSummary& r,
+                                        double particle_steps_per_s);
 
 }  // namespace slidechain::sph
