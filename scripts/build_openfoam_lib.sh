@@ -3,7 +3,8 @@
 # headers and no wmake (../shared/TOOLCHAIN.md):
 #   1. the Debian source package of the same version (deb-src entry, apt-get source);
 #   2. lnInclude folders of the few libraries the model needs (wmakeLnInclude);
-#   3. one g++ call -> build/openfoam/libslidechainRheology.so.
+#   3. one g++ call -> build/openfoam/libslidechainRheology.so (the laws themselves are the SPH
+#      solver's plain C++14 header sph/include/slidechain_sph/rheology_laws.hpp: -Isph/include).
 # Idempotent: each step is skipped when its result is there and newer than its inputs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,14 +38,15 @@ if [ ! -f "$SRC/.lninclude.done" ]; then
 fi
 
 MODEL=openfoam_case/viscosity/slidechainRheology
-if [ ! -f "$OUT" ] || [ "$MODEL.C" -nt "$OUT" ] || [ "$MODEL.H" -nt "$OUT" ]; then
+LAWS=sph/include/slidechain_sph/rheology_laws.hpp
+if [ ! -f "$OUT" ] || [ "$MODEL.C" -nt "$OUT" ] || [ "$MODEL.H" -nt "$OUT" ] || [ "$LAWS" -nt "$OUT" ]; then
   echo "openfoam-lib: compiling $OUT"
   mkdir -p "$(dirname "$OUT")"
   INC=()
   for l in "${LIBS[@]}"; do INC+=("-I$SRC/src/$l/lnInclude"); done
   g++ -std=c++14 -m64 -DWM_ARCH_OPTION=64 -DWM_DP -DWM_LABEL_SIZE=32 -O2 -DNoRepository \
       -ftemplate-depth-100 -fPIC -shared -Wno-old-style-cast -Wno-attributes \
-      "${INC[@]}" -Iopenfoam_case/viscosity "$MODEL.C" -o "$OUT.tmp" \
+      "${INC[@]}" -Iopenfoam_case/viscosity -Isph/include "$MODEL.C" -o "$OUT.tmp" \
       -L/usr/lib \
       -lincompressibleTransportModels -lfiniteVolume -lOpenFOAM
   mv "$OUT.tmp" "$OUT"

@@ -11,8 +11,10 @@
         bingham_biviscous     eq. 17 (bi-viscous Bingham, factor M)
         mu_i                  mu = mu(I) sigma / gamma_dot, Jop, Forterre & Pouliquen (2006)
         newtonian             mu = mu
-      The definition (Table 1 interpolation, floors, cap) is the one of sph/src/rheology.cpp and
-      scripts/rheology.py; tests/test_openfoam.py checks the three agree. gamma_dot is
+      The laws (Table 1 interpolation, floors, cap, default coefficients) are the ones of the SPH
+      solver, sph/include/slidechain_sph/rheology_laws.hpp (plain C++14, no OpenFOAM types;
+      scripts/build_openfoam_lib.sh adds -Isph/include); tests/test_openfoam.py checks them
+      against scripts/rheology.py inside interFoam. gamma_dot is
       sqrt(2) |symm(grad U)| floored at gamma_dot_min; mu is capped at mu_max; the kinematic
       viscosity returned is mu / rho with rho the phase density (the `rho` of the phase dict).
       S is the saturation field named by `SName` (default "S", e.g. carried by a
@@ -36,6 +38,8 @@
 #include "dimensionedScalar.H"
 #include "volFields.H"
 
+#include "slidechain_sph/rheology_laws.hpp"
+
 namespace Foam
 {
 namespace viscosityModels
@@ -45,15 +49,10 @@ class slidechainRheology
 :
     public viscosityModel
 {
-public:
-    enum class Law { saturationPowerLaw, binghamBiviscous, muI, newtonian };
-
-private:
     dictionary coeffs_;
-    Law law_;
+    slidechain::rheology::Coefficients rheology_;
     dimensionedScalar rho_;
-    scalar dp_, rhop_, S0_, pMin_, gdMin_, muMax_;
-    scalar mu_, muB_, tauY_, M_, muS_, mu2_, I0_;
+    scalar S0_;
     word SName_, pName_;
     volScalarField nu_;
 
@@ -72,12 +71,6 @@ public:
     );
 
     virtual ~slidechainRheology() = default;
-
-    //- Apparent dynamic viscosity (Pa s) for one state; the one definition of the laws
-    scalar apparentViscosity(scalar gammaDot, scalar p, scalar S) const;
-
-    //- Table 1 of the seed paper interpolated in S
-    static void saturationCoefficients(scalar S, scalar& A, scalar& B);
 
     virtual tmp<volScalarField> nu() const { return nu_; }
     virtual tmp<scalarField> nu(const label patchi) const

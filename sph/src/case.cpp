@@ -186,8 +186,9 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     const Json& co = r.has("rheology_coeffs") ? r.get("rheology_coeffs") : empty;
     Reader q(co, "rheology_coeffs.", source);
     RheologyParams& p = c.rheology;
-    p.mu_max = q.num("mu_max", 1e3, 0, inf, false, true);
-    p.gamma_dot_min = q.num("gamma_dot_min", 1e-6, 0, inf, false, true);
+    // the default of an absent key is the one of rheology_laws.hpp, which p holds
+    p.mu_max = q.num("mu_max", p.mu_max, 0, inf, false, true);
+    p.gamma_dot_min = q.num("gamma_dot_min", p.gamma_dot_min, 0, inf, false, true);
     switch (p.law) {
       case RheologyLaw::Newtonian:
         p.mu = q.num("mu", 0, 0, inf, true);
@@ -195,20 +196,20 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
       case RheologyLaw::BinghamBiviscous:
         p.mu_B = q.num("mu_B", 0, 0, inf, true, true);
         p.tau_y = q.num("tau_y", 0, 0, inf, true);
-        p.M = q.num("M", 1e4, 1, inf);
+        p.M = q.num("M", p.M, 1, inf);
         break;
       case RheologyLaw::SaturationPowerLaw:
         p.d_p = q.num("d_p", 0, 0, inf, true, true);
-        p.rho_p = q.num("rho_p", 2650, 0, inf, false, true);
-        p.p_min = q.num("p_min", 10, 0, inf, false, true);
+        p.rho_p = q.num("rho_p", p.rho_p, 0, inf, false, true);
+        p.p_min = q.num("p_min", p.p_min, 0, inf, false, true);
         break;
       case RheologyLaw::MuI:
         p.d_p = q.num("d_p", 0, 0, inf, true, true);
-        p.rho_p = q.num("rho_p", 2650, 0, inf, false, true);
-        p.p_min = q.num("p_min", 10, 0, inf, false, true);
-        p.mu_s = q.num("mu_s", 0.32, 0, inf);
-        p.mu_2 = q.num("mu_2", 0.60, 0, inf);
-        p.I0 = q.num("I0", 0.4, 0, inf, false, true);
+        p.rho_p = q.num("rho_p", p.rho_p, 0, inf, false, true);
+        p.p_min = q.num("p_min", p.p_min, 0, inf, false, true);
+        p.mu_s = q.num("mu_s", p.mu_s, 0, inf);
+        p.mu_2 = q.num("mu_2", p.mu_2, 0, inf);
+        p.I0 = q.num("I0", p.I0, 0, inf, false, true);
         if (p.mu_2 < p.mu_s) q.fail("rheology_coeffs.mu_2", "must be >= mu_s");
         break;
     }
