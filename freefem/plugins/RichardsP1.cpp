@@ -22,7 +22,7 @@
 //   richP1Solve(dg, rhs, x)     x = M^-1 rhs, M = A with its diagonal replaced by dg; returns 0, or
 //                               1 when M is not numerically positive definite (the caller falls
 //                               back to a general LU solve), 2 on a CHOLMOD error
-// Built by scripts/setup.sh (ff-c++, -lcholmod) into build/freefem/RichardsP1.so (FF_LOADPATH).
+// Built by tools/setup.sh (ff-c++, -lcholmod) into build/freefem/RichardsP1.so (FF_LOADPATH).
 #include "ff++.hpp"
 
 #include <suitesparse/cholmod.h>

@@ -21,7 +21,7 @@
 //        > 0 not required: phi = 0 gives the Tresca limit, its apex is not reached);
 //   fpos real[int] of nq: max(f_trial, 0) out (> 0 at plastic points);
 //   n    the number of plastic points.
-// Built by scripts/setup.sh (ff-c++) into build/freefem/SSRMohrCoulomb.so (FF_LOADPATH, tools.env).
+// Built by tools/setup.sh (ff-c++) into build/freefem/SSRMohrCoulomb.so (FF_LOADPATH, tools.env).
 #include "ff++.hpp"
 #include "AFunction_ext.hpp"
 

@@ -9,7 +9,7 @@
 // stiffness that UMFPACK factorises with its symmetric strategy, so this solver skips it.
 //
 // Use: load "UMFPACKNR"   then   set(K, solver = "UMFPACKNR");   x = K^-1*b;
-// Built by scripts/setup.sh (ff-c++) into build/freefem/UMFPACKNR.so (FF_LOADPATH, tools.env).
+// Built by tools/setup.sh (ff-c++) into build/freefem/UMFPACKNR.so (FF_LOADPATH, tools.env).
 // Written against FreeFEM 4.11's VirtualSolver interface (VirtualSolver.hpp) and UMFPACK 5.7's C
 // API; the UMFPACK prototypes are declared here because Debian ships its headers only in
 // libsuitesparse-dev.

@@ -1,7 +1,7 @@
 """Reference implementation of the slidechain rheology laws (Python, pure functions).
 
 Every law returns the apparent dynamic viscosity ``mu = tau / gamma_dot`` in Pa.s. The C++
-SPH solver (``sph/src/rheology.cpp``) implements the same definitions; ``tests/test_sph.py``
+SPH solver (``sph/include/slidechain_sph/rheology_laws.hpp``) implements the same definitions; ``tests/test_sph.py``
 compares the two at a table of (S, gamma_dot, pressure) points.
 
 Laws

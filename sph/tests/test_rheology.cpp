@@ -1,4 +1,4 @@
-// Rheology laws against reference values of scripts/rheology.py (computed with numpy; the
+// Rheology laws against reference values of slidechain/runout/rheology.py (computed with numpy; the
 // pytest tests/test_sph.py compares a larger table through the CLI) and their limits.
 #include <gtest/gtest.h>
 
@@ -31,7 +31,7 @@ RheologyParams bing() {
 
 TEST(Rheology, MatchesPythonReferenceValues) {
   struct Row { double S, gd, p, sat, mui, bing; };
-  // python: scripts/rheology.py (saturation_power_law, mu_i, bingham_biviscous) at these points
+  // python: slidechain/runout/rheology.py (saturation_power_law, mu_i, bingham_biviscous) at these points
   const Row rows[] = {
       {0.1, 1.0, 1000.0, 470.2257046887221, 322.8069009350438, 219.988},
       {0.25, 10.0, 5000.0, 12.28465718924136, 166.06530656844396, 111.99879999999999},
