@@ -1,4 +1,5 @@
-"""Plane geometry of sections, slip surfaces and failed masses, on shapely (GEOS).
+"""Plane geometry of sections, slip surfaces and failed masses (point location and distances on
+shapely, GEOS).
 
 Points are (n, 2) arrays (x horizontal, y up, m); a polygon is its vertex list, closing point
 optional; a polyline is open.
@@ -10,10 +11,13 @@ import shapely
 
 
 def polygon_area(poly) -> float:
-    """Signed area, positive when the vertices run counter-clockwise (m2)."""
-    ring = shapely.linearrings(np.asarray(poly, float))
-    area = float(shapely.area(shapely.polygons(ring)))
-    return area if shapely.is_ccw(ring) else -area
+    """Signed area, positive when the vertices run counter-clockwise (m2): the shoelace sum,
+    vectorised. Not shapely's area: the SPH masses scale with this number, and the SPH runout
+    of the default scene moves by metres when it changes in the 15th digit (a chaotic flow:
+    sph/README.md, "Sensitivity to the last digit"), so its arithmetic is kept as it was."""
+    p = np.asarray(poly, float)
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 def inside_polygon(pts, poly) -> np.ndarray:
