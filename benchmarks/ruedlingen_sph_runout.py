@@ -16,10 +16,15 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        with --cap: one row per rheology and runout.viscosity_cap (Pa s), written to
        benchmarks/results/ruedlingen_sph_cap.json. A run that fails (blows up) is a row with
        stop_reason "failed" and the solver's last error line.
+       With --perturb N: N runs per rheology, run k with every particle moved by +-1 um in x and
+       in y (signs drawn with seed k; run 0 unperturbed; 1 um is the last digit particles.csv
+       holds), written to benchmarks/results/ruedlingen_sph_perturb.json with the median, min
+       and max per rheology: the spread a run carries whatever its resolution.
 """
 from __future__ import annotations
 
 import json
+import os
 import platform
 import shutil
 import sys
@@ -49,28 +54,71 @@ def main(argv: list[str]) -> int:
     scene["stages"]["runout"] = True
     scene["runout"]["end_time"] = END_TIME
     key, values, out = "particle_spacing", [float(scene["runout"]["particle_spacing"])], OUT
-    for flag, name, stem in (("--dx", "particle_spacing", "spacing"), ("--cap", "viscosity_cap", "cap")):
+    perturb = 0
+    for flag, name, stem in (("--dx", "particle_spacing", "spacing"), ("--cap", "viscosity_cap", "cap"),
+                             ("--perturb", "perturbation", "perturb")):
         if flag in argv:
             k = argv.index(flag)
-            key, values = name, [float(v) for v in argv[k + 1:]]
+            if flag == "--perturb":
+                perturb = int(argv[k + 1])
+            else:
+                key, values = name, [float(v) for v in argv[k + 1:]]
             argv = argv[:k]
             out = OUT.with_name(f"ruedlingen_sph_{stem}.json")
     laws = argv or list(scene["runout"]["rheologies"])
     rows = []
     for v in values:
-        rows += study(scene, key, v, laws)
-    out.write_text(json.dumps({
-        "what": "SPH runout of the Ruedlingen failed mass, per rheology"
-                + (f" and runout.{key}" if len(values) > 1 else ""),
-        "command": "python benchmarks/ruedlingen_sph_runout.py " + " ".join(sys.argv[1:]),
-        "machine": platform.node(), "date": time.strftime("%Y-%m-%d"),
-        "end_time_cap_s": END_TIME, "rows": rows}, indent=2) + "\n")
+        for seed in range(max(perturb, 1)):
+            rows += study(scene, key, v, laws, seed)
+    doc = {"what": "SPH runout of the Ruedlingen failed mass, per rheology"
+                   + (f" and runout.{key}" if len(values) > 1 else "")
+                   + (f", {perturb} runs each with the particles moved by +-1 um" if perturb else ""),
+           "command": "python benchmarks/ruedlingen_sph_runout.py " + " ".join(sys.argv[1:]),
+           "scene": scene["scene"]["name"],
+           "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
+           "end_time_cap_s": END_TIME, "rows": rows}
+    if perturb:
+        doc["spread"] = spread(rows)
+        for law, sp in doc["spread"].items():
+            print(f"{law}: {sp['failed_runs']} run(s) blew up; " + ", ".join(
+                f"{k} median {v['median']:.4g} [{v['min']:.4g}, {v['max']:.4g}] ({100 * v['range_over_median']:.1f} %)"
+                for k, v in sp.items() if k != "failed_runs"))
+    out.write_text(json.dumps(doc, indent=2) + "\n")
     print(f"wrote {out}")
     return 0
 
 
-def study(scene: dict, key: str, value: float, laws: list[str]) -> list[dict]:
-    """Transition and SPH of every rheology with runout.<key> = value."""
+def spread(rows: list[dict]) -> dict:
+    """Per rheology: the runs that blew up, and the median, min, max and (max - min) / median of
+    the runout, stop time, peak kinetic energy and median particle x over those that did not."""
+    out = {}
+    for law in dict.fromkeys(r["rheology"] for r in rows):
+        ok = [r for r in rows if r["rheology"] == law and r["stop_reason"] != "failed"]
+        failed = sum(1 for r in rows if r["rheology"] == law and r["stop_reason"] == "failed")
+        out[law] = {"failed_runs": failed}
+        if not ok:
+            continue
+        for name, get in (("runout_m", lambda r: r["runout_m"]), ("t_end_s", lambda r: r["t_end_s"]),
+                          ("peak_ke_J_per_m", lambda r: r["peak_ke_J_per_m"]),
+                          ("median_x_m", lambda r: r["x_percentiles_m"]["50"])):
+            v = np.array([get(r) for r in ok], float)
+            med = float(np.median(v))
+            out[law][name] = {"median": med, "min": float(v.min()), "max": float(v.max()), "runs": len(v),
+                              "range_over_median": float((v.max() - v.min()) / abs(med))}
+    return out
+
+
+def perturb_particles(path: Path, seed: int, step: float = 1e-6) -> None:
+    """Move every particle of particles.csv by +-step in x and in y (signs drawn with seed)."""
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    signs = np.random.default_rng(seed).choice([-1.0, 1.0], size=(len(data), 2))
+    data[:, :2] += step * signs
+    np.savetxt(path, data, delimiter=",", header="x,y,S", comments="", fmt="%.6f")
+
+
+def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -> list[dict]:
+    """Transition and SPH of every rheology with runout.<key> = value (seed > 0: the particles
+    perturbed, perturb_particles)."""
     scene = json.loads(json.dumps(scene))
     scene["runout"][key] = value
     rows = []
@@ -80,13 +128,15 @@ def study(scene: dict, key: str, value: float, laws: list[str]) -> list[dict]:
         shutil.copytree(SRC / "stability", work / "stability")
         transition.build(scene, work / "stability", work / "runout")
         rec = json.loads((work / "runout" / "transition.json").read_text())
+        if seed:
+            perturb_particles(work / "runout" / rec["particles_file"], seed)
         for law in laws:
             t0 = time.perf_counter()
             try:
                 m = run_sph.run(work / "runout" / "transition.json", law, work / "runout" / f"sph_{law}")
             except RuntimeError as e:  # a blown-up run is a result of the study: recorded, not fatal
                 rows.append({"rheology": law, "particles": rec["particles"], "dx_m": rec["dx"],
-                             "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"],
+                             "perturbation_seed": seed, "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"],
                              "stop_reason": "failed", "error": str(e).splitlines()[-1],
                              "wall_time_s": time.perf_counter() - t0})
                 print(json.dumps(rows[-1]), flush=True)
@@ -101,7 +151,7 @@ def study(scene: dict, key: str, value: float, laws: list[str]) -> list[dict]:
             surf = np.asarray(scene["section"]["surface"], float)
             foot = float(surf[surf[:, 1] <= surf[:, 1].min() + 1e-9, 0].max())  # end of the bench
             rows.append({
-                "rheology": law, "particles": rec["particles"], "dx_m": rec["dx"],
+                "rheology": law, "particles": rec["particles"], "dx_m": rec["dx"], "perturbation_seed": seed,
                 "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"],
                 "attempts": len(m["attempts"]), "bed_end_x_m": m["bed_end_x"],
                 "stop_reason": m["stop_reason"], "t_end_s": m["t_end"], "wall_time_s": wall,

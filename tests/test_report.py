@@ -217,3 +217,22 @@ def test_report_quotes_the_stored_sph_verification(wet_report):
     assert "## How far the SPH solver can be trusted: granular column collapses" in md
     for f in ver["figures"]:
         assert f in rep["figures"] and (d / "report" / f).exists()
+
+
+def test_runout_spread_is_quoted_only_for_the_run_it_was_measured_on(tmp_path):
+    """The stored perturbation study names its scene and its unperturbed front travel; the
+    report quotes its spread for an SPH run of that scene with that front travel (1e-6 m), not
+    for another scene nor for an edited one (other front travel)."""
+    spread = {"failed_runs": 1, "runout_m": {"median": 230.0, "min": 220.0, "max": 250.0, "runs": 4, "range_over_median": 30 / 230},
+              "peak_ke_J_per_m": {"median": 3.1e6, "min": 3.0e6, "max": 3.2e6, "runs": 4,
+                                  "range_over_median": 0.2 / 3.1}}
+    (tmp_path / rp.PERTURB_FILE).write_text(json.dumps({
+        "scene": "ruedlingen", "spread": {"saturation_power_law": spread},
+        "rows": [{"rheology": "saturation_power_law", "perturbation_seed": 0, "runout_m": 224.499178},
+                 {"rheology": "saturation_power_law", "perturbation_seed": 1, "runout_m": 250.0}]}))
+    run = {"solver": "SPH", "status": "ok", "rheology": "saturation_power_law", "front_travel_m": 224.499178}
+    rep = {"scene": "ruedlingen", "runout": [run, {**run, "solver": "interFoam"}]}
+    assert rp.runout_spread(rep, tmp_path) == {"saturation_power_law": spread}
+    assert rp.runout_spread({**rep, "scene": "park"}, tmp_path) is None
+    assert rp.runout_spread({**rep, "runout": [{**run, "front_travel_m": 224.5}]}, tmp_path) is None
+    assert rp.runout_spread(rep, tmp_path / "missing") is None

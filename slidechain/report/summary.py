@@ -305,8 +305,9 @@ def tool_versions() -> dict[str, str]:
 # The granular verification of the SPH solver (sph/README.md, "Column collapse"): the stored
 # benchmark results the report quotes beside a runout (workflow/rules/report.smk declares them).
 VERIFICATION = ROOT / "benchmarks" / "results"
+PERTURB_FILE = "ruedlingen_sph_perturb.json"
 VERIFICATION_FILES = ("sph_column_collapse.json", "sph_column_collapse.png",
-                      "sph_granular_collapse.json", "sph_granular_collapse.png")
+                      "sph_granular_collapse.json", "sph_granular_collapse.png", PERTURB_FILE)
 
 
 def sph_verification(report: Path, src: Path = VERIFICATION) -> dict | None:
@@ -335,6 +336,26 @@ def sph_verification(report: Path, src: Path = VERIFICATION) -> dict | None:
     return {"case": col["case"], "saturated": saturated, "dry": dry, "references": labels,
             "sensitivity": {k: v["change_vs_base_pct"] for k, v in gran["sensitivity"].items()},
             "figures": [f"verification_{n}" for n in ("sph_column_collapse.png", "sph_granular_collapse.png")]}
+
+
+def runout_spread(rep: dict, src: Path = VERIFICATION) -> dict | None:
+    """The spread of the SPH front travel of this failed mass when every particle is moved by
+    +-1 um (benchmarks/ruedlingen_sph_perturb.json, sph/README.md "Sensitivity to the last
+    digit"), per rheology: quoted only where the stored study's unperturbed run is this run
+    (the same front travel to 1e-6 m), so an edited scene is never given another mass's spread."""
+    d = _read_json(src / PERTURB_FILE)
+    if d is None or d.get("scene") != rep["scene"]:
+        return None
+    out = {}
+    for r in rep.get("runout", []):
+        if (r.get("solver") != "SPH" or r.get("status") != "ok"
+                or "runout_m" not in d.get("spread", {}).get(r["rheology"], {})):
+            continue
+        base = [x for x in d["rows"] if x["rheology"] == r["rheology"] and x.get("perturbation_seed") == 0]
+        if not base or abs(base[0]["runout_m"] - r["front_travel_m"]) > 1e-6:
+            continue
+        out[r["rheology"]] = d["spread"][r["rheology"]]
+    return out or None
 
 
 # ---------------------------------------------------------------- gathering
@@ -408,6 +429,7 @@ def gather(scene: dict, scene_yaml_text: str, results: Path, bench: Path | list[
     rep["figures"] = figures(rep, results, report)
     if rep.get("runout") and any(r.get("solver") == "SPH" for r in rep["runout"]):
         rep["sph_verification"] = sph_verification(report)
+        rep["runout_spread"] = runout_spread(rep)
         if rep["sph_verification"]:
             rep["figures"] += rep["sph_verification"]["figures"]
     return rep
@@ -559,6 +581,17 @@ def markdown(rep: dict) -> str:
                          f"{fmt(r['lost'])} {r['lost_unit']} ({100 * r['lost_fraction']:.2g} %)",
                          fmt(r["wall_time_s"], 3)])
         md += _table(hdr, body) + [""]
+        spread = rep.get("runout_spread")
+        if spread:
+            md += ["How far the SPH front travel is a number: the same failed mass run again with every "
+                   "particle moved by +-1 um (`benchmarks/ruedlingen_sph_runout.py --perturb`; sph/README.md, "
+                   "\"Sensitivity to the last digit\"): " + "; ".join(
+                       f"{law}: {v['failed_runs']} of {v['failed_runs'] + v['runout_m']['runs']} runs blew up, "
+                       f"front travel of the others median {fmt(v['runout_m']['median'])} m, range "
+                       f"{fmt(v['runout_m']['min'])}-{fmt(v['runout_m']['max'])} m "
+                       f"({100 * v['runout_m']['range_over_median']:.0f} % of the median), peak KE range "
+                       f"{100 * v['peak_ke_J_per_m']['range_over_median']:.1f} %"
+                       for law, v in spread.items()) + ".", ""]
     if rep["status"] == "failed":
         fm = rep["failed_mass"]
         md += ["## Failed mass", ""]
