@@ -37,6 +37,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from slidechain.core.tables import read_array  # noqa: E402
 from slidechain.runout import sph as run_sph
 from slidechain.runout import transition  # noqa: E402
 
@@ -110,7 +111,7 @@ def spread(rows: list[dict]) -> dict:
 
 def perturb_particles(path: Path, seed: int, step: float = 1e-6) -> None:
     """Move every particle of particles.csv by +-step in x and in y (signs drawn with seed)."""
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    data = read_array(path)
     signs = np.random.default_rng(seed).choice([-1.0, 1.0], size=(len(data), 2))
     data[:, :2] += step * signs
     np.savetxt(path, data, delimiter=",", header="x,y,S", comments="", fmt="%.6f")

@@ -827,7 +827,7 @@ class View(Mapping):
     """A read-only view of a validated scene: ``v.stability.srf_min`` is
     ``scene["stability"]["srf_min"]``; sections are Views, lists are tuples. The schema has filled
     every default, so a key that is missing is a bug: its KeyError / AttributeError names the whole
-    path (``scene.stability.srf_min``). ``dict(v)`` or ``v.data`` gives the plain dict (JSON,
+    path (``scene.stability.srf_min``). ``v.data`` gives the plain dict underneath (JSON,
     hashing)."""
 
     __slots__ = ("_data", "_path")
