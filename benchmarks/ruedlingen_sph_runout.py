@@ -7,7 +7,8 @@ to END_TIME, in a temporary folder (results/ stays as it is), and records per rh
 runout of the front beyond which 1 % of the mass lies (what the chain reports) and of the
 farthest particle, the spread of the deposit as
 percentiles of the particles' x, the thickest deposit,
-particles lost and the wall-guard corrections. Writes benchmarks/results/ruedlingen_sph_runout.json.
+particles lost, the wall-guard corrections, and the lowest rho / rho0 with the density floor's
+hits (transition.DENSITY_FLOOR). Writes benchmarks/results/ruedlingen_sph_runout.json.
 
 Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING ... | --cap MU_MAX ...]
        (default: the scene's runout.rheologies at its particle_spacing; run `make run` first).
@@ -164,6 +165,7 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
                 "slope_foot_x_m": foot,
                 "max_deposit_thickness_m": float(dep[:, 3].max()),
                 "removed_particles": m["removed_particles"], "wall_corrections": m["wall_corrections"],
+                "density_ratio_min": m.get("density_ratio_min"), "density_floor_hits": m.get("density_floor_hits"),
                 "peak_ke_J_per_m": m["peak_ke"], "final_ke_J_per_m": m["final_ke"],
             })
             print(json.dumps(rows[-1]), flush=True)

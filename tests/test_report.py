@@ -236,3 +236,30 @@ def test_runout_spread_is_quoted_only_for_the_run_it_was_measured_on(tmp_path):
     assert rp.runout_spread({**rep, "scene": "park"}, tmp_path) is None
     assert rp.runout_spread({**rep, "runout": [{**run, "front_travel_m": 224.5}]}, tmp_path) is None
     assert rp.runout_spread(rep, tmp_path / "missing") is None
+
+
+def test_report_says_how_much_of_the_sph_deposit_is_a_thin_sheet(wet_report):
+    """The thin-sheet share of the report against the final SPH frame, binned here independently
+    (bins of dx in x; a bin's thickness is its highest minus its lowest particle plus dx, as the
+    solver's deposit.csv defines it). Tolerance: 1 % of the particles, for the frame's rounded
+    coordinates at bin edges."""
+    import meshio
+
+    scene, d, rep, md, _ = wet_report
+    law = scene["runout"]["rheologies"][0]
+    r = next(r for r in rep["runout"] if r["solver"] == "SPH" and r["rheology"] == law)
+    folder = d / "runout" / f"sph_{law}"
+    m = json.loads((folder / "metrics.json").read_text())
+    dx = json.loads((folder / "case.json").read_text())["dx"]
+    pts = np.asarray(meshio.read(folder / m["frames"][-1]).points, float)[:, :2]
+    bins = np.floor(pts[:, 0] / dx).astype(int)
+    thin = 0
+    for b in np.unique(bins):
+        y = pts[bins == b, 1]
+        if y.max() - y.min() + dx <= rp.THIN_LAYERS * dx * (1 + 1e-9):
+            thin += len(y)
+    assert r["dx_m"] == dx and r["thin_layers"] == rp.THIN_LAYERS
+    assert r["thin_particle_fraction"] == pytest.approx(thin / len(pts), abs=0.01)
+    assert 0 <= r["thin_length_m"] <= r["deposit_length_m"]
+    assert r["deposit_max_thickness_m"] >= rp.THIN_LAYERS * dx or r["thin_particle_fraction"] == 1.0
+    assert f"{law}: {100 * r['thin_particle_fraction']:.0f} % over {rp.fmt(r['thin_length_m'], 3)} m" in md

@@ -52,6 +52,7 @@ from slidechain.core.tables import read_array, read_columns
 from slidechain.core.tools import ROOT
 
 STOP_FRACTION = 0.01   # KE below this fraction of its peak (to the end) counts as stopped
+THIN_LAYERS = 2        # a deposit at most this many particle spacings thick is not resolved
 
 
 # ---------------------------------------------------------------- reading
@@ -188,7 +189,27 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
            "lost": m["removed_particles"], "lost_fraction": m["removed_particles"] / max(m["particles"], 1),
            "lost_unit": "particles", "wall_time_s": m["wall_time_s"], "steps": m["steps"]}
     out.update(travel_angles(top, tip, tuple(cent[0]), tuple(cent[-1])))
+    out.update(thin_deposit(d))
     return out
+
+
+def thin_deposit(d: Path) -> dict:
+    """How much of an SPH deposit is a sheet of at most THIN_LAYERS particles: the fraction of
+    the particles in deposit.csv bins no thicker than THIN_LAYERS dx, and the length those bins
+    cover. Such a sheet has no resolved velocity profile over its depth, so its basal friction and
+    where it stops are a property of the spacing (sph/README.md, "Density floor")."""
+    case = json.loads((d / "case.json").read_text())
+    dx = float(case["dx"])
+    width = float(case.get("output", {}).get("deposit_bin") or dx)
+    dep = read_columns(d / "deposit.csv")
+    count = dep["count"]
+    if not count.sum():
+        return {}
+    thin = dep["thickness"] <= THIN_LAYERS * dx * (1 + 1e-9)
+    return {"thin_layers": THIN_LAYERS, "dx_m": dx,
+            "thin_particle_fraction": float(count[thin].sum() / count.sum()),
+            "thin_length_m": float(thin.sum() * width), "deposit_length_m": float(len(count) * width),
+            "deposit_max_thickness_m": float(dep["thickness"].max())}
 
 
 def foam_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
@@ -581,6 +602,19 @@ def markdown(rep: dict) -> str:
                          f"{fmt(r['lost'])} {r['lost_unit']} ({100 * r['lost_fraction']:.2g} %)",
                          fmt(r["wall_time_s"], 3)])
         md += _table(hdr, body) + [""]
+        thin = [r for r in rep["runout"] if r.get("status") == "ok" and "thin_particle_fraction" in r]
+        if thin:
+            md += [f"How far the SPH deposit is resolved: the share of the particles that lie where the "
+                   f"deposit is at most {thin[0]['thin_layers']} particle spacings thick "
+                   f"({fmt(thin[0]['thin_layers'] * thin[0]['dx_m'], 3)} m), with the length of bed "
+                   "it covers: " + "; ".join(
+                       f"{r['rheology']}: {100 * r['thin_particle_fraction']:.0f} % over "
+                       f"{fmt(r['thin_length_m'], 3)} m of the {fmt(r['deposit_length_m'], 3)} m the "
+                       f"particles occupy (thickest {fmt(r['deposit_max_thickness_m'], 3)} m)" for r in thin)
+                   + ". Such a sheet has no velocity profile over its depth: its basal friction, and so "
+                   "how far the front runs, are set by the discretisation (the spacing, and the wall "
+                   "guard the sheet rests on) more than by the rheology (sph/README.md, \"Density "
+                   "floor\").", ""]
         spread = rep.get("runout_spread")
         if spread:
             md += ["How far the SPH front travel is a number: the same failed mass run again with every "

@@ -70,6 +70,16 @@ STOP_HOLD_TIME = 0.5     # ... for 0.5 s
 # foot and 10 % beyond 140 m (2026-12-16, benchmarks/results/ruedlingen_sph_runout.json); the
 # farthest particle is still reported.
 FRONT_MASS_FRACTION = 0.01
+# CHOICE: the density floor of every failed-mass case (slidechain-sph density_floor, fraction of
+# each particle's rho0). A stretching cohesionless sheet (tension cut-off) loses density through
+# the continuity equation where the kernel is truncated at its free surface; on the Ruedlingen
+# mass a particle pair reached rho < 0 and the run blew up (V = m / rho without bound, the
+# implicit viscous matrix no longer positive definite; sph/README.md, "Density floor"). 0.05 is a
+# guard against that vacuum only: the chain's own runs reach 0.061 rho0 (saturation law) and
+# never touch it, so their numbers are the same as without it. The physical bound of a soil that
+# does not dilate, 1.0, removes the guard's role as the sheet's basal contact and moves the runout
+# by +60 % (measured, sph/README.md): a model change that issue 14's convergence study must face.
+DENSITY_FLOOR = 0.05
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
 SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
 P_MIN_DEFAULT = 10.0     # the SPH's and the OpenFOAM library's pressure floor (Pa)
@@ -251,6 +261,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
             # cut-off the stretching sheet builds -0.1 to -1 MPa of acoustic tension (Ruedlingen,
             # 2026-12-16), which pulls particles into the bed and, with the wall guard, blew up.
             "tension_cutoff": True,
+            "density_floor": DENSITY_FLOOR,
             "walls": {"boundary": "navier_slip", "slip_length": ro["slip_length"],
                       "terrain": "terrain.csv"},
             "output": {"front_direction": downslope, "frame_interval": frame_interval(ro),

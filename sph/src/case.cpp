@@ -166,6 +166,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
   c.eos_gamma = r.num("eos_gamma", 7, 1, 7);
   c.delta = r.num("delta", 0.1, 0, 1);
   c.tension_cutoff = r.boolean("tension_cutoff", false);
+  c.density_floor = r.num("density_floor", 0.0, 0, 1);
   c.artificial_viscosity = r.num("artificial_viscosity", 0.0, 0, 10);
   c.cfl = r.num("cfl", 0.25, 0, 1, false, true);
   c.force_factor = r.num("force_factor", 0.25, 0, 1, false, true);

@@ -84,6 +84,8 @@ std::string write_metrics(const std::string& path, const Solver& s, const RunSum
   m["wall_particles"] = s.walls().size();
   m["removed_particles"] = s.removed();
   m["wall_corrections"] = s.wall_corrections();
+  m["density_ratio_min"] = s.density_ratio_min();
+  m["density_floor_hits"] = s.density_floor_hits();
   m["threads"] = omp_get_max_threads();
   m["particle_steps_per_s"] = pss;
   m["t_end"] = r.t_end;

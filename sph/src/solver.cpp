@@ -453,10 +453,27 @@ void Solver::update_state(double dt) {
   const size_t n = f_.size();
   const double gam = c_.eos_gamma, c02 = c0_ * c0_;
   const bool cut = c_.tension_cutoff;
+  const double floor = c_.density_floor;
   const RheologyParams& rp = c_.rheology;
-  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t, int) {
+  const size_t nch = WorkPool::chunks(n, kChunk);
+  std::vector<double> low(nch, 1e300);
+  std::vector<long> hits(nch, 0), at(nch, -1);
+  pool_->run(n, kChunk, [&](size_t b_, size_t e_, size_t ch, int) {
+    double lo = 1e300;
+    long k = 0, lo_i = -1;
     for (size_t i = b_; i < e_; ++i) {
       if (dt > 0) f_.rho[i] += dt * f_.drho[i];
+      const double before = f_.rho[i] / f_.rho0[i];
+      if (before < lo) {
+        lo = before;
+        lo_i = static_cast<long>(i);
+      }
+      // a particle of a stretching free surface loses density it never regains before its
+      // neighbours are back (continuity with a truncated kernel); held at floor * rho0
+      if (floor > 0 && f_.rho[i] < floor * f_.rho0[i]) {
+        f_.rho[i] = floor * f_.rho0[i];
+        ++k;
+      }
       const double B = c02 * f_.rho0[i] / gam;
       const double ratio = f_.rho[i] / f_.rho0[i];
       double p = gam == 7.0 ? B * (std::pow(ratio * ratio * ratio, 2) * ratio - 1.0) : B * (std::pow(ratio, gam) - 1.0);
@@ -468,7 +485,30 @@ void Solver::update_state(double dt) {
       f_.P[i] = f_.p[i] * irho * irho;
       f_.rr[i] = f_.rho[i] / f_.rho0[i];
     }
+    low[ch] = lo;
+    hits[ch] = k;
+    at[ch] = lo_i;
   });
+  double lo = 1e300;
+  long lo_i = -1;
+  for (size_t ch = 0; ch < nch; ++ch) {
+    if (low[ch] < lo) {
+      lo = low[ch];
+      lo_i = at[ch];
+    }
+    density_floor_hits_ += hits[ch];
+  }
+  density_ratio_min_ = std::min(density_ratio_min_, lo);
+  // a density that tends to 0 is what the floor is for; one that an update takes to 0 or below
+  // has overshot by its whole value: the continuity update is unstable, and a floor would only
+  // hide it
+  if (lo_i >= 0 && !(lo > 0)) {
+    std::ostringstream os;
+    os << "the density of particle " << f_.id[lo_i] << " fell to " << lo << " rho0 in one update at step "
+       << steps_ << ", t = " << t_ << " s (x = " << f_.x[lo_i] << ", y = " << f_.y[lo_i]
+       << " m): the continuity update is unstable";
+    throw NumericalError(os.str());
+  }
 }
 
 void Solver::wall_pressure() {

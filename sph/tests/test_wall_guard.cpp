@@ -6,6 +6,10 @@
 //    or leaves the domain; with the guard off (clearance 0) about a quarter of the slab passes
 //    through the concave corner, so the test can fail.
 // 3. Water at rest in a tank: the guard never acts (it is a last line, not the wall model).
+// 4. The same slab with the density floor (density_floor 1, as the transition writes it): no
+//    particle's density falls below its rho0, the slab keeps its mass, and the sheet on the bed
+//    rests on its own pressure rather than on the guard; without the floor the continuity
+//    equation takes the stretched slab well below rho0, so the test can fail.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -54,10 +58,12 @@ TEST(WallGuard, SignedDistanceToAPolyline) {
 namespace {
 struct Outcome {
   long removed = 0, behind = 0, corrections = 0;
+  double min_ratio = 1e300;  // min over the run and the particles of rho / rho0
+  double mass0 = 0, mass = 0;
 };
 // A slab 0.3 m thick sliding down a 38 deg slope onto a flat bed (the concave corner where the
 // Ruedlingen mass passed through the bed), cohesionless (tension cut-off), 2 s.
-Outcome slab(double clearance) {
+Outcome slab(double clearance, double floor = 0.0) {
   cases::Built b;
   const double dx = 0.05, t38 = std::tan(38.0 * M_PI / 180.0);
   b.c.dx = dx;
@@ -67,6 +73,7 @@ Outcome slab(double clearance) {
   b.c.tension_cutoff = true;
   b.c.wall_bc = WallBC::NoSlip;
   b.c.wall_clearance = clearance;
+  b.c.density_floor = floor;
   Polyline bed;
   bed.x = {-12, 0, 6};
   bed.y = {0, 0, 6 * t38};
@@ -85,8 +92,19 @@ Outcome slab(double clearance) {
     }
   b.c.init_hydrostatic = true;
   Solver s(b.c, b.in);
-  while (s.time() < b.c.end_time - 1e-12) s.step();
   Outcome r;
+  auto mass = [&]() {
+    double m = 0;
+    for (double mi : s.fluid().m) m += mi;
+    return m;
+  };
+  r.mass0 = mass();
+  while (s.time() < b.c.end_time - 1e-12) {
+    s.step();
+    const auto& f = s.fluid();
+    for (size_t i = 0; i < f.size(); ++i) r.min_ratio = std::min(r.min_ratio, f.rho[i] / f.rho0[i]);
+  }
+  r.mass = mass();
   r.removed = s.removed();
   r.corrections = s.wall_corrections();
   for (size_t i = 0; i < s.fluid().size(); ++i) {
@@ -95,15 +113,31 @@ Outcome slab(double clearance) {
   }
   return r;
 }
+// the guarded slab without the floor, run once for the two tests that read it
+const Outcome& guarded_slab() {
+  static const Outcome r = slab(0.25);
+  return r;
+}
 }  // namespace
 
 TEST(WallGuard, SlabThroughAConcaveCorner) {
-  const Outcome on = slab(0.25), off = slab(0.0);
+  const Outcome &on = guarded_slab(), off = slab(0.0);
   std::printf("slab onto the bench: guard on: %ld removed, %ld behind, %ld corrections; off: %ld removed, %ld behind\n",
               on.removed, on.behind, on.corrections, off.removed, off.behind);
   EXPECT_EQ(on.removed, 0);
   EXPECT_EQ(on.behind, 0);
   EXPECT_GT(off.removed + off.behind, 0);  // measured 4 removed, 104 behind (2026-12-16)
+}
+
+TEST(WallGuard, DensityFloorHoldsTheStretchedSlabAtRho0) {
+  const Outcome &off = guarded_slab(), on = slab(0.25, 1.0);
+  std::printf("slab onto the bench, min rho/rho0: floor off %.4f, on %.4f; corrections off %ld, on %ld\n",
+              off.min_ratio, on.min_ratio, off.corrections, on.corrections);
+  EXPECT_LT(off.min_ratio, 0.95);  // the continuity drift the floor is for
+  EXPECT_GE(on.min_ratio, 1.0);    // exact: the floor is applied after every density update
+  EXPECT_EQ(on.removed, 0);
+  EXPECT_EQ(on.behind, 0);
+  EXPECT_DOUBLE_EQ(on.mass, on.mass0);
 }
 
 TEST(WallGuard, IdleForWaterAtRest) {

@@ -35,6 +35,7 @@ struct Case {
   double eos_gamma = 7.0;
   double delta = 0.1;        // delta-SPH density diffusion coefficient
   bool tension_cutoff = false;  // true: p = max(p_EOS, 0) for fluid and walls (a cohesionless mass)
+  double density_floor = 0.0;   // > 0: rho >= density_floor * rho0 after every density update (0: off)
   double artificial_viscosity = 0.0;  // Monaghan alpha (0: off), fluid-fluid pairs
   double cfl = 0.25, force_factor = 0.25, viscous_factor = 0.125;
   ViscousSolver viscous_solver = ViscousSolver::Implicit;

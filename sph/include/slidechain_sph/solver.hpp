@@ -128,6 +128,8 @@ class Solver {
   double removed_mass_ = 0;   // mass of the particles that left the domain
   WallGuard guard_;           // non-penetration of the polyline walls
   long wall_corrections_ = 0; // particles it moved back in front of the wall, all steps
+  double density_ratio_min_ = 1e300;  // min of rho / rho0 before the floor, all particles and steps
+  long density_floor_hits_ = 0;       // particle-updates the density floor raised, all steps
   long cg_iters_total_ = 0;
   bool initialised_ = false;
   std::vector<double> tmp_;
@@ -139,6 +141,8 @@ class Solver {
  public:
   long removed() const { return removed_; }
   long wall_corrections() const { return wall_corrections_; }
+  double density_ratio_min() const { return density_ratio_min_; }
+  long density_floor_hits() const { return density_floor_hits_; }
 };
 
 // Deterministic sum independent of the thread count: fixed blocks summed in order.
