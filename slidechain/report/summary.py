@@ -197,7 +197,8 @@ def thin_deposit(d: Path) -> dict:
     """How much of an SPH deposit is a sheet of at most THIN_LAYERS particles: the fraction of
     the particles in deposit.csv bins no thicker than THIN_LAYERS dx, and the length those bins
     cover. Such a sheet has no resolved velocity profile over its depth, so its basal friction and
-    where it stops are a property of the spacing (sph/README.md, "Density floor")."""
+    where it stops are set by the discretisation more than by the rheology (sph/README.md,
+    "Density floor")."""
     case = json.loads((d / "case.json").read_text())
     dx = float(case["dx"])
     width = float(case.get("output", {}).get("deposit_bin") or dx)

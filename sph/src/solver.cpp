@@ -463,19 +463,19 @@ void Solver::update_state(double dt) {
     long k = 0, lo_i = -1;
     for (size_t i = b_; i < e_; ++i) {
       if (dt > 0) f_.rho[i] += dt * f_.drho[i];
-      const double before = f_.rho[i] / f_.rho0[i];
-      if (before < lo) {
-        lo = before;
+      double ratio = f_.rho[i] / f_.rho0[i];
+      if (ratio < lo) {
+        lo = ratio;
         lo_i = static_cast<long>(i);
       }
       // a particle of a stretching free surface loses density it never regains before its
       // neighbours are back (continuity with a truncated kernel); held at floor * rho0
-      if (floor > 0 && f_.rho[i] < floor * f_.rho0[i]) {
+      if (floor > 0 && ratio < floor) {
         f_.rho[i] = floor * f_.rho0[i];
+        ratio = f_.rho[i] / f_.rho0[i];
         ++k;
       }
       const double B = c02 * f_.rho0[i] / gam;
-      const double ratio = f_.rho[i] / f_.rho0[i];
       double p = gam == 7.0 ? B * (std::pow(ratio * ratio * ratio, 2) * ratio - 1.0) : B * (std::pow(ratio, gam) - 1.0);
       if (cut && p < 0.0) p = 0.0;
       f_.p[i] = p;
@@ -483,7 +483,7 @@ void Solver::update_state(double dt) {
       const double irho = 1.0 / f_.rho[i];
       f_.V[i] = f_.m[i] * irho;
       f_.P[i] = f_.p[i] * irho * irho;
-      f_.rr[i] = f_.rho[i] / f_.rho0[i];
+      f_.rr[i] = ratio;
     }
     low[ch] = lo;
     hits[ch] = k;

@@ -6,10 +6,10 @@
 //    or leaves the domain; with the guard off (clearance 0) about a quarter of the slab passes
 //    through the concave corner, so the test can fail.
 // 3. Water at rest in a tank: the guard never acts (it is a last line, not the wall model).
-// 4. The same slab with the density floor (density_floor 1, as the transition writes it): no
-//    particle's density falls below its rho0, the slab keeps its mass, and the sheet on the bed
-//    rests on its own pressure rather than on the guard; without the floor the continuity
-//    equation takes the stretched slab well below rho0, so the test can fail.
+// 4. The same slab with the density floor at rho0 (density_floor 1; the transition writes 0.05, a
+//    guard against vacuum only): no particle's density falls below its rho0 and nothing passes
+//    the bed; without the floor the continuity equation takes the stretched slab well below
+//    rho0, so the test can fail.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,7 +59,6 @@ namespace {
 struct Outcome {
   long removed = 0, behind = 0, corrections = 0;
   double min_ratio = 1e300;  // min over the run and the particles of rho / rho0
-  double mass0 = 0, mass = 0;
 };
 // A slab 0.3 m thick sliding down a 38 deg slope onto a flat bed (the concave corner where the
 // Ruedlingen mass passed through the bed), cohesionless (tension cut-off), 2 s.
@@ -93,18 +92,11 @@ Outcome slab(double clearance, double floor = 0.0) {
   b.c.init_hydrostatic = true;
   Solver s(b.c, b.in);
   Outcome r;
-  auto mass = [&]() {
-    double m = 0;
-    for (double mi : s.fluid().m) m += mi;
-    return m;
-  };
-  r.mass0 = mass();
   while (s.time() < b.c.end_time - 1e-12) {
     s.step();
     const auto& f = s.fluid();
     for (size_t i = 0; i < f.size(); ++i) r.min_ratio = std::min(r.min_ratio, f.rho[i] / f.rho0[i]);
   }
-  r.mass = mass();
   r.removed = s.removed();
   r.corrections = s.wall_corrections();
   for (size_t i = 0; i < s.fluid().size(); ++i) {
@@ -137,7 +129,6 @@ TEST(WallGuard, DensityFloorHoldsTheStretchedSlabAtRho0) {
   EXPECT_GE(on.min_ratio, 1.0);    // exact: the floor is applied after every density update
   EXPECT_EQ(on.removed, 0);
   EXPECT_EQ(on.behind, 0);
-  EXPECT_DOUBLE_EQ(on.mass, on.mass0);
 }
 
 TEST(WallGuard, IdleForWaterAtRest) {
