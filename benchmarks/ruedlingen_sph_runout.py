@@ -13,7 +13,8 @@ hits (transition.DENSITY_FLOOR). Writes benchmarks/results/ruedlingen_sph_runout
 Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING ... | --cap MU_MAX ...]
        (default: the scene's runout.rheologies at its particle_spacing; run `make run` first).
        With --dx: one row per rheology and spacing, written to
-       benchmarks/results/ruedlingen_sph_spacing.json instead (issue 14's convergence study);
+       benchmarks/results/ruedlingen_sph_spacing.json instead (issue 14's convergence study, which
+       the report quotes for the run it contains);
        with --cap: one row per rheology and runout.viscosity_cap (Pa s), written to
        benchmarks/results/ruedlingen_sph_cap.json. A run that fails (blows up) is a row with
        stop_reason "failed" and the solver's last error line.
@@ -21,6 +22,9 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        in y (signs drawn with seed k; run 0 unperturbed; 1 um is the last digit particles.csv
        holds), written to benchmarks/results/ruedlingen_sph_perturb.json with the median, min
        and max per rheology: the spread a run carries whatever its resolution.
+       With --floor F (before any of the above): the transition's density floor is F instead of
+       transition.DENSITY_FLOOR, and the output file's name ends in _floorF (issue 14: which floor
+       lets the finer spacings run, and what it does to the runout).
 """
 from __future__ import annotations
 
@@ -57,6 +61,12 @@ def main(argv: list[str]) -> int:
     scene["runout"]["end_time"] = END_TIME
     key, values, out = "particle_spacing", [float(scene["runout"]["particle_spacing"])], OUT
     perturb = 0
+    floor = ""
+    if "--floor" in argv:
+        k = argv.index("--floor")
+        transition.DENSITY_FLOOR = float(argv[k + 1])
+        floor = f"_floor{argv[k + 1]}"
+        argv = argv[:k] + argv[k + 2:]
     for flag, name, stem in (("--dx", "particle_spacing", "spacing"), ("--cap", "viscosity_cap", "cap"),
                              ("--perturb", "perturbation", "perturb")):
         if flag in argv:
@@ -67,6 +77,7 @@ def main(argv: list[str]) -> int:
                 key, values = name, [float(v) for v in argv[k + 1:]]
             argv = argv[:k]
             out = OUT.with_name(f"ruedlingen_sph_{stem}.json")
+    out = out.with_name(out.stem + floor + ".json")
     laws = argv or list(scene["runout"]["rheologies"])
     rows = []
     for v in values:
@@ -78,7 +89,7 @@ def main(argv: list[str]) -> int:
            "command": "python benchmarks/ruedlingen_sph_runout.py " + " ".join(sys.argv[1:]),
            "scene": scene["scene"]["name"],
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
-           "end_time_cap_s": END_TIME, "rows": rows}
+           "end_time_cap_s": END_TIME, "density_floor": transition.DENSITY_FLOOR, "rows": rows}
     if perturb:
         doc["spread"] = spread(rows)
         for law, sp in doc["spread"].items():

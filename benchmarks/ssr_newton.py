@@ -14,6 +14,16 @@ Newton, two search orders, cold start and continuation (-ssr.warm 1).
 Writes benchmarks/results/ssr_newton.{json,csv}, with the load average before and after each run
 (benchmarks/results/ssr_newton_nmaxit12.* is the same run with the first default -ssr.nmaxit 12).
 Usage: python benchmarks/ssr_newton.py [--quick]   (--quick: no tolerance variants, no Park)
+       python benchmarks/ssr_newton.py --apex   (only the apex study below)
+
+Apex study (--apex, benchmarks/results/ssr_newton_apex.json): why Newton stalls where c' = 0. One
+Newton trial at SRF 1.45 (below the analytic 1.586) on the cohesionless slope's mesh with the
+cohesion and the dilation changed: c' in {0, 500 Pa} x psi in {0, phi}. With c' = 0 the apex of the
+yield surface is at zero stress, where the returned stress and its tangent vanish (points near the
+ground surface); 500 Pa (c' / (gamma H) = 0.003) moves the apex to p = c' cot(phi) > 0. Then the
+associated c' = 0 trial with a stiffer apex tangent (-ssr.reg 1e-2, 1e-1, 1), and the c' = 0
+searches, associated at ntol 1e-4 and 1e-5 and with psi = 0 at 1e-3 and 1e-4: whether the F_S
+moves with the tolerance.
 """
 from __future__ import annotations
 
@@ -146,6 +156,70 @@ def path_independence(tmp: Path) -> list[dict]:
     return out
 
 
+def apex_study(tmp: Path) -> list[dict]:
+    """One Newton trial at SRF 1.45 on the cohesionless slope for c' in (0, 500) Pa and psi in
+    (0, phi): converged or not, iterations, load cuts, the residuals |R|/|F| of the iterations at full load (lambda = 1)."""
+    import copy
+    import re
+
+    key, srf = "infinite_slope", 1.45
+    size, surface = MESH[key]
+    rows = []
+    for coh in (0.0, 500.0):
+        for assoc in (False, True):
+            scene = copy.deepcopy(REF[key]["scene"])
+            for mat in scene["materials"].values():
+                mech = mat["mechanical"]
+                mech["cohesion"] = coh
+                mech["dilation_angle"] = mech["friction_angle"] if assoc else 0.0
+            d = tmp / f"apex_{int(coh)}_{int(assoc)}"
+            info = st.build_section_mesh(scene, d / "mesh", size, surface)
+            inp = si.write_input(d / "ssr.in", scene, info["tags"])
+            load0 = os.getloadavg()[0]
+            t = st.run_ssr(d / "mesh" / "mesh.msh", inp, d / "out", {**CASE_NUMERICS[key], "method": "newton"},
+                           extra=["-ssr.srf", str(srf), "-ssr.vtk", "0", "-ssr.verbose", "1"], log=d / "log.txt")
+            r = t["curve"][0]
+            hist = [float(m.group(1)) for m in re.finditer(r"newton lambda 1 it \d+ \|R\|/\|F\| \S+ -> (\S+)",
+                                                            (d / "log.txt").read_text())]
+            rows.append({"cohesion_Pa": coh, "dilation": "phi" if assoc else "0", "srf": srf,
+                         "converged": int(r["converged"]), "load_factor_reached": r["load_factor"],
+                         "iterations": int(r["iterations"]), "load_cuts": int(r["load_cuts"]),
+                         "plastic_points": int(r["plastic_points"]), "residuals_at_full_load": hist,
+                         "last_residual_at_full_load": hist[-1] if hist else None,
+                         "wall_s": t["process_wall_s"], "loadavg_before": load0})
+            print(f"apex: c' {coh:g} Pa, psi {rows[-1]['dilation']}: converged {rows[-1]['converged']}, "
+                  f"{rows[-1]['iterations']} iterations, {rows[-1]['load_cuts']} cuts, last iteration at full load: "
+                  f"|R|/|F| {rows[-1]['last_residual_at_full_load']:.3g} ({len(hist)} iterations at full load), "
+                  f"{t['process_wall_s']:.1f} s", flush=True)
+    # c' = 0, associated: the same trial with a stiffer apex tangent (-ssr.reg, fraction of D)
+    d = tmp / "apex_0_1"
+    for reg in ("1e-2", "1e-1", "1"):
+        t = st.run_ssr(d / "mesh" / "mesh.msh", d / "ssr.in", d / f"reg_{reg}", {**CASE_NUMERICS[key], "method": "newton"},
+                       extra=["-ssr.srf", str(srf), "-ssr.vtk", "0", "-ssr.verbose", "1", "-ssr.reg", reg],
+                       log=d / f"reg_{reg}.txt")
+        hist = [float(m.group(1)) for m in re.finditer(r"newton lambda 1 it \d+ \|R\|/\|F\| \S+ -> (\S+)",
+                                                        (d / f"reg_{reg}.txt").read_text())]
+        rows.append({"cohesion_Pa": 0.0, "dilation": "phi", "srf": srf, "apex_regularisation": float(reg),
+                     "converged": int(t["curve"][0]["converged"]), "residuals_at_full_load": hist,
+                     "last_residual_at_full_load": hist[-1] if hist else None, "wall_s": t["process_wall_s"]})
+        print(f"apex: c' 0, psi phi, -ssr.reg {reg}: converged {rows[-1]['converged']}, last |R|/|F| at full load "
+              f"{rows[-1]['last_residual_at_full_load']:.3g} ({len(hist)} iterations)", flush=True)
+    # searches: does the F_S move with the tolerance? (c' = 0; associated and psi = 0)
+    for assoc, ntols in ((True, ("1e-4", "1e-5")), (False, ("1e-3", "1e-4"))):
+        d = tmp / f"apex_0_{int(assoc)}"
+        for ntol in ntols:
+            load0 = os.getloadavg()[0]
+            s = st.run_ssr(d / "mesh" / "mesh.msh", d / "ssr.in", d / f"search_{ntol}",
+                           {**CASE_NUMERICS[key], "method": "newton"}, extra=["-ssr.vtk", "0", "-ssr.ntol", ntol])
+            rows.append({"cohesion_Pa": 0.0, "dilation": "phi" if assoc else "0", "search_ntol": float(ntol),
+                         "fs": s["factor_of_safety"], "trials": s["trials"],
+                         "iterations": int(sum(r["iterations"] for r in s["curve"])),
+                         "wall_s": s["process_wall_s"], "loadavg_before": load0})
+            print(f"apex: c' 0, psi {rows[-1]['dilation']}, search with ntol {ntol}: F_S {s['factor_of_safety']:.4f}, "
+                  f"{s['trials']} trials, {s['process_wall_s']:.1f} s", flush=True)
+    return rows
+
+
 def bands(rows: list[dict]) -> list[dict]:
     out = []
     for key in MESH:
@@ -158,6 +232,16 @@ def bands(rows: list[dict]) -> list[dict]:
 
 def main(argv: list[str]) -> int:
     quick = "--quick" in argv
+    if "--apex" in argv:
+        with tempfile.TemporaryDirectory() as tmpd:
+            rows = apex_study(Path(tmpd))
+        dest = ROOT / "benchmarks" / "results" / "ssr_newton_apex.json"
+        dest.write_text(json.dumps({"about": "Newton at SRF 1.45 on the cohesionless slope, c' and psi changed "
+                                             "(benchmarks/ssr_newton.py --apex)", "host": platform.node(),
+                                    "cores": os.cpu_count(), "rows": rows, "date": time.strftime("%Y-%m-%d %H:%M")},
+                                   indent=2) + "\n")
+        print(f"wrote {dest}")
+        return 0
     with tempfile.TemporaryDirectory() as tmpd:
         tmp = Path(tmpd)
         rows = verification(tmp, quick)

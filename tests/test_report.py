@@ -238,6 +238,34 @@ def test_runout_spread_is_quoted_only_for_the_run_it_was_measured_on(tmp_path):
     assert rp.runout_spread(rep, tmp_path / "missing") is None
 
 
+def test_runout_spacing_is_quoted_for_its_run_with_the_change_between_the_finest_spacings(tmp_path):
+    """The stored spacing study is quoted for the SPH run it contains (the same front travel, 1e-6
+    m), with the change between the two finest spacings that ran, computed here by hand from the
+    rows: (167.6 - 156.6) / 167.6 = +6.56 %, not below 2 %; this run (dx 0.15, 243.7 m) is
+    (243.7 - 167.6) / 167.6 = +45.4 % from the finest. A failed row is listed, not used; an
+    edited run (other front travel), another scene or a missing study give nothing."""
+    rows = [{"rheology": "saturation_power_law", "dx_m": dx, "stop_reason": "ke_below_fraction", "runout_m": L,
+             "t_end_s": 20.0, "peak_ke_J_per_m": 3.1e6, "wall_time_s": w}
+            for dx, L, w in ((0.2, 225.4, 34.0), (0.15, 243.7, 349.0), (0.1, 156.6, 578.0), (0.075, 167.6, 754.0))]
+    rows.append({"rheology": "saturation_power_law", "dx_m": 0.05, "stop_reason": "failed", "error": "blew up"})
+    (tmp_path / rp.SPACING_FILE).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
+    run = {"solver": "SPH", "status": "ok", "rheology": "saturation_power_law", "front_travel_m": 243.7}
+    rep = {"scene": "ruedlingen", "runout": [run, {**run, "solver": "interFoam"}]}
+    got = rp.runout_spacing(rep, tmp_path)["saturation_power_law"]
+    assert got["this_dx_m"] == 0.15 and got["finest_pair_dx_m"] == [0.1, 0.075]
+    assert got["finest_pair_change"] == pytest.approx((167.6 - 156.6) / 167.6, rel=1e-12)
+    assert got["converged"] is False
+    assert got["this_vs_finest"] == pytest.approx((243.7 - 167.6) / 167.6, rel=1e-12)
+    assert [x["dx_m"] for x in got["rows"]] == [0.2, 0.15, 0.1, 0.075, 0.05]
+    # the two finest within 2 %: converged
+    rows[3]["runout_m"] = 158.0
+    (tmp_path / rp.SPACING_FILE).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
+    assert rp.runout_spacing(rep, tmp_path)["saturation_power_law"]["converged"] is True
+    assert rp.runout_spacing({**rep, "scene": "park"}, tmp_path) is None
+    assert rp.runout_spacing({**rep, "runout": [{**run, "front_travel_m": 243.8}]}, tmp_path) is None
+    assert rp.runout_spacing(rep, tmp_path / "missing") is None
+
+
 def test_report_says_how_much_of_the_sph_deposit_is_a_thin_sheet(wet_report):
     """The thin-sheet share of the report against the final SPH frame, binned here independently
     (bins of dx in x; a bin's thickness is its highest minus its lowest particle plus dx, as the

@@ -328,8 +328,10 @@ def tool_versions() -> dict[str, str]:
 # benchmark results the report quotes beside a runout (workflow/rules/report.smk declares them).
 VERIFICATION = ROOT / "benchmarks" / "results"
 PERTURB_FILE = "ruedlingen_sph_perturb.json"
+SPACING_FILE = "ruedlingen_sph_spacing.json"
+CONVERGED = 0.02       # issue 14: a front travel that moves by less between the two finest spacings
 VERIFICATION_FILES = ("sph_column_collapse.json", "sph_column_collapse.png",
-                      "sph_granular_collapse.json", "sph_granular_collapse.png", PERTURB_FILE)
+                      "sph_granular_collapse.json", "sph_granular_collapse.png", PERTURB_FILE, SPACING_FILE)
 
 
 def sph_verification(report: Path, src: Path = VERIFICATION) -> dict | None:
@@ -377,6 +379,38 @@ def runout_spread(rep: dict, src: Path = VERIFICATION) -> dict | None:
         if not base or abs(base[0]["runout_m"] - r["front_travel_m"]) > 1e-6:
             continue
         out[r["rheology"]] = d["spread"][r["rheology"]]
+    return out or None
+
+
+def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
+    """The SPH front travel of this failed mass against the particle spacing (the stored study
+    benchmarks/ruedlingen_sph_spacing.json, sph/README.md "Density floor"), per rheology: quoted only
+    where one of the study's rows is this run (the same front travel to 1e-6 m). Gives the rows
+    (spacing, front travel, stop time, peak KE, wall time; failed runs with their error), the
+    change of the front travel between the two finest spacings that ran, whether it is below
+    CONVERGED, and how far this run's front travel is from the finest one's."""
+    d = _read_json(src / SPACING_FILE)
+    if d is None or d.get("scene") != rep["scene"]:
+        return None
+    out = {}
+    for r in rep.get("runout", []):
+        if r.get("solver") != "SPH" or r.get("status") != "ok":
+            continue
+        rows = sorted((x for x in d.get("rows", []) if x.get("rheology") == r["rheology"]), key=lambda x: -x["dx_m"])
+        ok = [x for x in rows if x.get("stop_reason") != "failed"]
+        this = [x for x in ok if abs(x["runout_m"] - r["front_travel_m"]) <= 1e-6]
+        if not this or len(ok) < 2:
+            continue
+        a, b = ok[-2], ok[-1]
+        change = (b["runout_m"] - a["runout_m"]) / b["runout_m"]
+        out[r["rheology"]] = {
+            "rows": [{"dx_m": x["dx_m"], "particles": x.get("particles"), "stop_reason": x["stop_reason"],
+                      "runout_m": x.get("runout_m"), "t_end_s": x.get("t_end_s"),
+                      "peak_ke_J_per_m": x.get("peak_ke_J_per_m"), "wall_time_s": x.get("wall_time_s"),
+                      "error": x.get("error")} for x in rows],
+            "this_dx_m": this[0]["dx_m"], "finest_pair_dx_m": [a["dx_m"], b["dx_m"]],
+            "finest_pair_change": change, "converged": abs(change) < CONVERGED,
+            "this_vs_finest": (r["front_travel_m"] - b["runout_m"]) / b["runout_m"], "command": d.get("command")}
     return out or None
 
 
@@ -452,6 +486,7 @@ def gather(scene: dict, scene_yaml_text: str, results: Path, bench: Path | list[
     if rep.get("runout") and any(r.get("solver") == "SPH" for r in rep["runout"]):
         rep["sph_verification"] = sph_verification(report)
         rep["runout_spread"] = runout_spread(rep)
+        rep["runout_spacing"] = runout_spacing(rep)
         if rep["sph_verification"]:
             rep["figures"] += rep["sph_verification"]["figures"]
     return rep
@@ -627,6 +662,22 @@ def markdown(rep: dict) -> str:
                        f"({100 * v['runout_m']['range_over_median']:.0f} % of the median), peak KE range "
                        f"{100 * v['peak_ke_J_per_m']['range_over_median']:.1f} %"
                        for law, v in spread.items()) + ".", ""]
+        conv = rep.get("runout_spacing")
+        if conv:
+            parts = []
+            for law, v in conv.items():
+                ran = [x for x in v["rows"] if x["stop_reason"] != "failed"]
+                failed = [x for x in v["rows"] if x["stop_reason"] == "failed"]
+                a, b = v["finest_pair_dx_m"]
+                parts.append(
+                    f"{law}: {' / '.join(fmt(x['runout_m']) for x in ran)} m at dx "
+                    f"{' / '.join(fmt(x['dx_m']) for x in ran)} m (wall {' / '.join(fmt(x['wall_time_s'], 3) for x in ran)} s)"
+                    + (f"; at {', '.join(fmt(x['dx_m']) for x in failed)} m the run failed" if failed else "")
+                    + f"; from {fmt(a)} to {fmt(b)} m it moves by {100 * v['finest_pair_change']:+.1f} %, so it is "
+                    + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} %, and this run "
+                    f"(dx {fmt(v['this_dx_m'])} m) is {100 * v['this_vs_finest']:+.0f} % from the finest")
+            md += ["How far the SPH front travel is converged in particle spacing (`benchmarks/ruedlingen_sph_runout.py "
+                   "--dx`; sph/README.md, \"Density floor\"): " + "; ".join(parts) + ".", ""]
     if rep["status"] == "failed":
         fm = rep["failed_mass"]
         md += ["## Failed mass", ""]

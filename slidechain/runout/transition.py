@@ -71,15 +71,18 @@ STOP_HOLD_TIME = 0.5     # ... for 0.5 s
 # farthest particle is still reported.
 FRONT_MASS_FRACTION = 0.01
 # CHOICE: the density floor of every failed-mass case (slidechain-sph density_floor, fraction of
-# each particle's rho0). A stretching cohesionless sheet (tension cut-off) loses density through
-# the continuity equation where the kernel is truncated at its free surface; on the Ruedlingen
-# mass a particle pair reached rho < 0 and the run blew up (V = m / rho without bound, the
-# implicit viscous matrix no longer positive definite; sph/README.md, "Density floor"). 0.05 is a
-# guard against that vacuum only: the chain's own runs reach 0.061 rho0 (saturation law) and
-# never touch it, so their numbers are the same as without it. The physical bound of a soil that
-# does not dilate, 1.0, removes the guard's role as the sheet's basal contact and moves the runout
-# by +60 % (measured, sph/README.md): a model change that issue 14's convergence study must face.
-DENSITY_FLOOR = 0.05
+# each particle's rho0): 0.25, the density a particle has by SPH summation when it has no
+# neighbour at all, m W(0) = rho0 dx^2 7 / (4 pi h^2) = 0.2476 rho0 (Wendland C2, h = 1.5 dx),
+# rounded up. A stretching cohesionless sheet (tension cut-off) loses density through the
+# continuity equation where the kernel is truncated at its free surface, and no kernel estimate
+# goes below that of a lone particle; below it the neighbours' volumes m / rho grow without bound
+# and the continuity update overshoots past 0: on the Ruedlingen mass at dx 0.1 m with the
+# earlier floor of 0.05, particle 2286 fell to -0.0014 rho0 in one update at t = 3.31 s; with
+# 0.25 the run reaches its deposit (sph/README.md, "Density floor"). At the default spacing
+# (0.15 m) the floor acts on 5493 particle-updates and moves the 1 % front by +8.5 %, inside the
+# 14 % that moving the particles by 1 um spreads it. The bound of a soil that does not dilate,
+# 1.0, is a model change (+60 % runout, measured), not a guard.
+DENSITY_FLOOR = 0.25
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
 SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
 P_MIN_DEFAULT = 10.0     # the SPH's and the OpenFOAM library's pressure floor (Pa)
