@@ -9,7 +9,9 @@
 // drho_i / rho_i = sum_j V_j (v_i - v_j) . grad_i W_ij, bounded by the CFL step for neighbours at
 // rho0 (about 0.13 per neighbour and step at most, Wendland C2, h = 1.5 dx), is then about 1000
 // times larger: measured, the centre's first update takes it to -150 rho0 (2026-12-21). With the
-// floor at 0.05 the neighbours start at 0.05 rho0 (20 dx^2) and the centre still goes to -2.0 rho0.
+// floor at 0.05 the neighbours start at 0.05 rho0 (20 dx^2) and the centre still goes to -2.0 rho0;
+// with the transition's 0.25 (4 dx^2) it does not go past 0 within 5 steps (measured 2026-12-21):
+// that bound on the volumes is what the floor is for.
 // The same block moving 1e4 times slower loses about 1 % a step (0.81 rho0 after 20 steps) and
 // runs on, so the test can fail both ways. delta-SPH diffusion is off: between rho0 and 1e-3 rho0
 // it overshoots too, and the test is about the continuity term.

@@ -6,8 +6,8 @@
 //    or leaves the domain; with the guard off (clearance 0) about a quarter of the slab passes
 //    through the concave corner, so the test can fail.
 // 3. Water at rest in a tank: the guard never acts (it is a last line, not the wall model).
-// 4. The same slab with the density floor at rho0 (density_floor 1; the transition writes 0.05, a
-//    guard against vacuum only): no particle's density falls below its rho0 and nothing passes
+// 4. The same slab with the density floor at rho0 (density_floor 1; the transition writes 0.25, the
+//    density of a particle with no neighbour): no particle's density falls below its rho0 and nothing passes
 //    the bed; without the floor the continuity equation takes the stretched slab well below
 //    rho0, so the test can fail.
 #include <gtest/gtest.h>
