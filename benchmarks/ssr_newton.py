@@ -156,11 +156,17 @@ def path_independence(tmp: Path) -> list[dict]:
     return out
 
 
+def full_load_residuals(log: Path) -> list[float]:
+    """|R|/|F| after each Newton iteration at full load (lambda = 1), from a -ssr.verbose 1 log."""
+    import re
+
+    return [float(m.group(1)) for m in re.finditer(r"newton lambda 1 it \d+ \|R\|/\|F\| \S+ -> (\S+)", log.read_text())]
+
+
 def apex_study(tmp: Path) -> list[dict]:
     """One Newton trial at SRF 1.45 on the cohesionless slope for c' in (0, 500) Pa and psi in
     (0, phi): converged or not, iterations, load cuts, the residuals |R|/|F| of the iterations at full load (lambda = 1)."""
     import copy
-    import re
 
     key, srf = "infinite_slope", 1.45
     size, surface = MESH[key]
@@ -179,8 +185,7 @@ def apex_study(tmp: Path) -> list[dict]:
             t = st.run_ssr(d / "mesh" / "mesh.msh", inp, d / "out", {**CASE_NUMERICS[key], "method": "newton"},
                            extra=["-ssr.srf", str(srf), "-ssr.vtk", "0", "-ssr.verbose", "1"], log=d / "log.txt")
             r = t["curve"][0]
-            hist = [float(m.group(1)) for m in re.finditer(r"newton lambda 1 it \d+ \|R\|/\|F\| \S+ -> (\S+)",
-                                                            (d / "log.txt").read_text())]
+            hist = full_load_residuals(d / "log.txt")
             rows.append({"cohesion_Pa": coh, "dilation": "phi" if assoc else "0", "srf": srf,
                          "converged": int(r["converged"]), "load_factor_reached": r["load_factor"],
                          "iterations": int(r["iterations"]), "load_cuts": int(r["load_cuts"]),
@@ -197,8 +202,7 @@ def apex_study(tmp: Path) -> list[dict]:
         t = st.run_ssr(d / "mesh" / "mesh.msh", d / "ssr.in", d / f"reg_{reg}", {**CASE_NUMERICS[key], "method": "newton"},
                        extra=["-ssr.srf", str(srf), "-ssr.vtk", "0", "-ssr.verbose", "1", "-ssr.reg", reg],
                        log=d / f"reg_{reg}.txt")
-        hist = [float(m.group(1)) for m in re.finditer(r"newton lambda 1 it \d+ \|R\|/\|F\| \S+ -> (\S+)",
-                                                        (d / f"reg_{reg}.txt").read_text())]
+        hist = full_load_residuals(d / f"reg_{reg}.txt")
         rows.append({"cohesion_Pa": 0.0, "dilation": "phi", "srf": srf, "apex_regularisation": float(reg),
                      "converged": int(t["curve"][0]["converged"]), "residuals_at_full_load": hist,
                      "last_residual_at_full_load": hist[-1] if hist else None, "wall_s": t["process_wall_s"]})

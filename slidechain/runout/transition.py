@@ -81,8 +81,7 @@ FRONT_MASS_FRACTION = 0.01
 # 0.25 the run reaches its deposit (sph/README.md, "Density floor"). At the default spacing
 # (0.15 m) the floor acts on 5493 particle-updates and moves the 1 % front by +8.5 %, inside the
 # spread of runs whose particles are moved by 1 um (14 % with 0.05, 33 % with 0.25). The bound of
-# a soil that does not dilate,
-# 1.0, is a model change (+60 % runout, measured), not a guard.
+# a soil that does not dilate, 1.0, is a model change (+60 % runout, measured), not a guard.
 DENSITY_FLOOR = 0.25
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
 SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
