@@ -25,6 +25,8 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        With --floor F (before any of the above): the transition's density floor is F instead of
        transition.DENSITY_FLOOR, and the output file's name ends in _floorF (issue 14: which floor
        lets the finer spacings run, and what it does to the runout).
+       With --bed-friction DEG (before any of the above): runout.bed_friction_angle is DEG (a
+       Coulomb bed; the scene's 0 is the Navier slip bed), and the output file's name ends in _bedDEG.
 """
 from __future__ import annotations
 
@@ -67,6 +69,11 @@ def main(argv: list[str]) -> int:
         transition.DENSITY_FLOOR = float(argv[k + 1])
         floor = f"_floor{argv[k + 1]}"
         argv = argv[:k] + argv[k + 2:]
+    if "--bed-friction" in argv:
+        k = argv.index("--bed-friction")
+        scene["runout"]["bed_friction_angle"] = float(argv[k + 1])
+        floor += f"_bed{argv[k + 1]}"
+        argv = argv[:k] + argv[k + 2:]
     for flag, name, stem in (("--dx", "particle_spacing", "spacing"), ("--cap", "viscosity_cap", "cap"),
                              ("--perturb", "perturbation", "perturb")):
         if flag in argv:
@@ -89,7 +96,9 @@ def main(argv: list[str]) -> int:
            "command": "python benchmarks/ruedlingen_sph_runout.py " + " ".join(sys.argv[1:]),
            "scene": scene["scene"]["name"],
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
-           "end_time_cap_s": END_TIME, "density_floor": transition.DENSITY_FLOOR, "rows": rows}
+           "end_time_cap_s": END_TIME, "density_floor": transition.DENSITY_FLOOR,
+           "bed_friction_angle_deg": scene["runout"].get("bed_friction_angle", 0.0),
+           "rows": rows}
     if perturb:
         doc["spread"] = spread(rows)
         for law, sp in doc["spread"].items():
@@ -176,6 +185,7 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
                 "slope_foot_x_m": foot,
                 "max_deposit_thickness_m": float(dep[:, 3].max()),
                 "removed_particles": m["removed_particles"], "wall_corrections": m["wall_corrections"],
+                "bed_friction_angle_deg": rec.get("bed_friction_angle_deg"),
                 "density_ratio_min": m.get("density_ratio_min"), "density_floor_hits": m.get("density_floor_hits"),
                 "peak_ke_J_per_m": m["peak_ke"], "final_ke_J_per_m": m["final_ke"],
             })

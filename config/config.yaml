@@ -161,15 +161,23 @@ stability:
 runout:
   rheologies: [saturation_power_law, bingham_biviscous]
   # CHOICE (run time): particles 0.15 m apart (1051 for the 25.5 m2 failed mass; not shown to be
-  # converged: issue 14). end_time is a cap: both laws stop by kinetic energy at ~20 s
-  # (benchmarks/results/ruedlingen_sph_runout.json); the transition's estimate is 34 s.
+  # converged, issue 14: the 1 % front at 0.2 / 0.15 / 0.1 / 0.075 m is 207.9 / 182.8 / 188.9 /
+  # 159.9 m for the saturation law and 249.6 / 242.7 / 219.5 / 215.7 m for Bingham, while one run
+  # at 0.15 m spreads by 34 / 16 % when its particles are moved by 1 um; a 0.075 m run takes 9 min,
+  # benchmarks/results/ruedlingen_sph_spacing.json and ruedlingen_sph_perturb.json). end_time is a
+  # cap: both laws stop by kinetic energy at ~20 s; the transition's estimate is 34 s.
   particle_spacing: 0.15
   end_time: 40.0
   # CHOICE (not converged, issue 14): the power law's viscosity cap stays at the schema's
-  # 1e3 Pa s. 3e3 shortens the 1 % front from 224.5 to 191.2 m, and 1e4 blows up at t = 7.3 s
-  # (time step collapse; marginal: on a shorter domain, which only reorders the sums, it
-  # passes 8 s), in benchmarks/results/ruedlingen_sph_cap.json.
+  # 1e3 Pa s. 3e3 / 1e4 move the 1 % front from 182.8 to 170.5 / 233.9 m and lower the peak
+  # kinetic energy by 10 / 15 %, in benchmarks/results/ruedlingen_sph_cap.json.
   viscosity_cap: 1.0e+3
+  # CHOICE: the paper's bed, the rheology's shear through the Navier slip length (0.009 m, the
+  # schema's default). A Coulomb bed of the silty sand's 32 deg (bed_friction_angle: 32) stops the
+  # mass within ~10 s near the slope foot (1 % front 37.5 / 43.9 / 51.9 / 59.7 m at 0.2 / 0.15 /
+  # 0.1 / 0.075 m, saturation law), but does not converge in spacing either (sph/README.md, "Bed
+  # friction"; benchmarks/results/ruedlingen_sph_spacing_bed32.json).
+  bed_friction_angle: 0.0
   # CHOICE (run time): interFoam, cells 0.5 m (0.3 m took 94 s of wall time per simulated 1.7 s
   # on the 2-core machine, 2026-12-16), cross-checks the sliding phase only, the first 3 s (the
   # mass reaches the foot of the slope at ~2.5 s); its mesh covers the section, not the bench

@@ -175,10 +175,31 @@ def test_transition_carries_the_failed_mass_and_its_saturation(runout):
     assert transition.fold_back(np.asarray(failure["slip_polyline"], float)) < 1e-9
     terrain = np.loadtxt(d / "runout" / rec["terrain_file"], delimiter=",", skiprows=1)
     assert np.all(np.diff(terrain[:, 0]) > 0)
-    # the bed reaches the energy-line travel bound (H / MU_MIN beyond the centroid) downslope
+    # the bed reaches the front's energy line (H / BED_MU_MIN beyond the centroid) downslope
     assert terrain[0, 0] == pytest.approx(min(rec["bed_end_x"], scene["section"]["x_left"]))
     assert terrain[-1, 0] == scene["section"]["x_right"]
     assert rec["front_direction"] == "-x"  # this slope faces -x
+
+
+def test_transition_writes_the_bed_the_scene_asks_for(runout, tmp_path):
+    """runout.bed_friction_angle 0 (the schema's default): the paper's Navier slip bed; > 0: a
+    Coulomb contact of tan(angle) on free-slip walls (transition.py, BED_FRICTION), the angle in
+    transition.json."""
+    from slidechain.runout import transition
+
+    scene, d, rec, _ = runout
+    assert scene["runout"]["bed_friction_angle"] == 0.0 and rec["bed_friction_angle_deg"] == 0.0
+    case = json.loads((d / "runout" / rec["cases"]["saturation_power_law"]).read_text())
+    assert case["walls"] == {"boundary": "navier_slip", "slip_length": scene["runout"]["slip_length"],
+                             "terrain": "terrain.csv"}
+    coulomb = json.loads(json.dumps(scene))
+    coulomb["runout"]["bed_friction_angle"] = 30.0
+    rec30 = transition.build(coulomb, d / "stability", tmp_path / "runout")
+    assert rec30["bed_friction_angle_deg"] == 30.0
+    for law in scene["runout"]["rheologies"]:
+        case = json.loads((tmp_path / "runout" / rec30["cases"][law]).read_text())
+        assert case["walls"]["boundary"] == "free_slip" and "slip_length" not in case["walls"]
+        assert case["walls"]["friction"] == pytest.approx(np.tan(np.radians(30.0)), rel=1e-12)
 
 
 def test_sph_runout_stops_by_kinetic_energy_on_the_bed(runout):

@@ -257,10 +257,17 @@ def test_runout_spacing_is_quoted_for_its_run_with_the_change_between_the_finest
     assert got["converged"] is False
     assert got["this_vs_finest"] == pytest.approx((243.7 - 167.6) / 167.6, rel=1e-12)
     assert [x["dx_m"] for x in got["rows"]] == [0.2, 0.15, 0.1, 0.075, 0.05]
-    # the two finest within 2 %: converged
+    assert got["within_spread"] is False
+    # the two finest within 2 %: converged only where one run's spread (perturbation study) is
+    # below 2 % as well; with the 33 % of the default run, or none measured, it is "within spread"
     rows[3]["runout_m"] = 158.0
     (tmp_path / rp.SPACING_FILE).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
-    assert rp.runout_spacing(rep, tmp_path)["saturation_power_law"]["converged"] is True
+    for spread, converged in ((0.015, True), (0.33, False), (None, False)):
+        sp = {"saturation_power_law": {"runout_m": {"range_over_median": spread}}} if spread is not None else None
+        got = rp.runout_spacing({**rep, "runout_spread": sp}, tmp_path)["saturation_power_law"]
+        assert got["converged"] is converged and got["within_spread"] is not converged, spread
+        md = rp.markdown_runout_spacing({"runout_spacing": {"saturation_power_law": got}})
+        assert ("shows no convergence" in md) is not converged and ("so it is converged within 2 %" in md) is converged
     assert rp.runout_spacing({**rep, "scene": "park"}, tmp_path) is None
     assert rp.runout_spacing({**rep, "runout": [{**run, "front_travel_m": 243.8}]}, tmp_path) is None
     assert rp.runout_spacing(rep, tmp_path / "missing") is None

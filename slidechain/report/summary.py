@@ -388,7 +388,11 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
     where one of the study's rows is this run (the same front travel to 1e-6 m). Gives the rows
     (spacing, front travel, stop time, peak KE, wall time; failed runs with their error), the
     change of the front travel between the two finest spacings that ran, whether it is below
-    CONVERGED, and how far this run's front travel is from the finest one's."""
+    CONVERGED, and how far this run's front travel is from the finest one's. Converged needs
+    more than a small change: a single run's front spreads when its particles are moved by 1 um
+    (runout_spread, rep["runout_spread"]), so the change counts only where that spread is known
+    and below CONVERGED too; "within_spread" says when the change is below CONVERGED but the
+    spread is not."""
     d = _read_json(src / SPACING_FILE)
     if d is None or d.get("scene") != rep["scene"]:
         return None
@@ -403,13 +407,17 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
             continue
         a, b = ok[-2], ok[-1]
         change = (b["runout_m"] - a["runout_m"]) / b["runout_m"]
+        sp = (rep.get("runout_spread") or {}).get(r["rheology"], {}).get("runout_m", {}).get("range_over_median")
+        small = abs(change) < CONVERGED
         out[r["rheology"]] = {
             "rows": [{"dx_m": x["dx_m"], "particles": x.get("particles"), "stop_reason": x["stop_reason"],
                       "runout_m": x.get("runout_m"), "t_end_s": x.get("t_end_s"),
                       "peak_ke_J_per_m": x.get("peak_ke_J_per_m"), "wall_time_s": x.get("wall_time_s"),
                       "error": x.get("error")} for x in rows],
             "this_dx_m": this[0]["dx_m"], "finest_pair_dx_m": [a["dx_m"], b["dx_m"]],
-            "finest_pair_change": change, "converged": abs(change) < CONVERGED,
+            "finest_pair_change": change, "spread": sp,
+            "converged": small and sp is not None and sp < CONVERGED,
+            "within_spread": small and (sp is None or sp >= CONVERGED),
             "this_vs_finest": (r["front_travel_m"] - b["runout_m"]) / b["runout_m"], "command": d.get("command")}
     return out or None
 
@@ -469,6 +477,7 @@ def gather(scene: dict, scene_yaml_text: str, results: Path, bench: Path | list[
                     rows.append({"rheology": law, **foam_runout(d, top, terrain)})
             rep["runout"] = rows
             rep["scarp_top"] = list(top)
+            rep["bed_friction_angle_deg"] = transition.get("bed_friction_angle_deg")
     infil = _read_json(results / "infiltration" / "summary.json")
     if infil:
         rep["mass_balance"] = {k: infil.get(k) for k in (
@@ -604,6 +613,42 @@ def _table(header: list[str], rows: list[list[str]]) -> list[str]:
     return out
 
 
+def bed_sentence(phi: float | None) -> str:
+    """What the SPH bed of the failed mass is (slidechain/runout/transition.py, BED_FRICTION)."""
+    if phi:
+        return (f"SPH bed: a Coulomb contact of friction angle {fmt(phi, 3)} deg (tan {fmt(np.tan(np.radians(phi)), 3)}; "
+                "runout.bed_friction_angle, by default the failed material's friction_angle), the rheology acting "
+                "inside the mass; interFoam: the rheology at a no-slip bed.")
+    if phi is None:
+        return ""
+    return "SPH bed: the rheology's own shear through the Navier slip length (runout.bed_friction_angle 0)."
+
+
+def markdown_runout_spacing(rep: dict) -> str:
+    """The report's paragraph on the SPH front travel against the particle spacing (runout_spacing)."""
+    conv = rep.get("runout_spacing")
+    if not conv:
+        return ""
+    parts = []
+    for law, v in conv.items():
+        ran = [x for x in v["rows"] if x["stop_reason"] != "failed"]
+        failed = [x for x in v["rows"] if x["stop_reason"] == "failed"]
+        a, b = v["finest_pair_dx_m"]
+        parts.append(
+            f"{law}: {' / '.join(fmt(x['runout_m']) for x in ran)} m at dx "
+            f"{' / '.join(fmt(x['dx_m']) for x in ran)} m (wall {' / '.join(fmt(x['wall_time_s'], 3) for x in ran)} s)"
+            + (f"; at {', '.join(fmt(x['dx_m']) for x in failed)} m the run failed" if failed else "")
+            + f"; from {fmt(a)} to {fmt(b)} m it moves by {100 * v['finest_pair_change']:+.1f} %, "
+            + (f"within {100 * CONVERGED:g} %, but one run spreads by "
+               + (f"{100 * v['spread']:.0f} %" if v["spread"] is not None else "an unmeasured amount")
+               + " when its particles are moved by 1 um (above), so the pair shows no convergence"
+               if v["within_spread"] else
+               "so it is " + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} %")
+            + f", and this run (dx {fmt(v['this_dx_m'])} m) is {100 * v['this_vs_finest']:+.0f} % from the finest")
+    return ("How far the SPH front travel is converged in particle spacing (`benchmarks/ruedlingen_sph_runout.py "
+            "--dx`; sph/README.md, \"Bed length\"): " + "; ".join(parts) + ".")
+
+
 def markdown(rep: dict) -> str:
     first, rows = headline_table(rep)
     md = [f"# {first}", "", rep["description"], ""]
@@ -615,7 +660,8 @@ def markdown(rep: dict) -> str:
                "tip at the end, horizontally. Travel angle (fahrboeschung) H/L: drop from the top "
                "of the scarp to the front tip (on the post-failure terrain) over that distance; "
                "the centroid's H/L beside it. Stop time: KE below "
-               f"{100 * STOP_FRACTION:g} % of its peak to the end ('-': still moving at the end).", ""]
+               f"{100 * STOP_FRACTION:g} % of its peak to the end ('-': still moving at the end). "
+               + bed_sentence(rep.get("bed_friction_angle_deg")), ""]
         hdr = ["solver", "rheology", "runout L (m)", "front travel (m)", "centroid travel (m)",
                "peak KE (J/m) at t (s)", "peak v (m/s) at t (s)", "H/L scarp-tip (deg)",
                "H/L centroid", "stop time (s)", "t end (s)", "mass error", "lost", "wall (s)"]
@@ -647,10 +693,12 @@ def markdown(rep: dict) -> str:
                        f"{r['rheology']}: {100 * r['thin_particle_fraction']:.0f} % over "
                        f"{fmt(r['thin_length_m'], 3)} m of the {fmt(r['deposit_length_m'], 3)} m the "
                        f"particles occupy (thickest {fmt(r['deposit_max_thickness_m'], 3)} m)" for r in thin)
-                   + ". Such a sheet has no velocity profile over its depth: its basal friction, and so "
-                   "how far the front runs, are set by the discretisation (the spacing, and the wall "
-                   "guard the sheet rests on) more than by the rheology (sph/README.md, \"Density "
-                   "floor\").", ""]
+                   + ". Such a sheet has no velocity profile over its depth and carries no pressure: "
+                   + ("the bed's Coulomb friction brakes it, not the rheology (sph/README.md, \"Bed friction\")."
+                      if rep.get("bed_friction_angle_deg") else
+                      "its basal friction, and so how far the front runs, are set by the discretisation "
+                      "(the spacing, and the wall guard the sheet rests on) more than by the rheology "
+                      "(sph/README.md, \"Density floor\")."), ""]
         spread = rep.get("runout_spread")
         if spread:
             md += ["How far the SPH front travel is a number: the same failed mass run again with every "
@@ -662,22 +710,9 @@ def markdown(rep: dict) -> str:
                        f"({100 * v['runout_m']['range_over_median']:.0f} % of the median), peak KE range "
                        f"{100 * v['peak_ke_J_per_m']['range_over_median']:.1f} %"
                        for law, v in spread.items()) + ".", ""]
-        conv = rep.get("runout_spacing")
-        if conv:
-            parts = []
-            for law, v in conv.items():
-                ran = [x for x in v["rows"] if x["stop_reason"] != "failed"]
-                failed = [x for x in v["rows"] if x["stop_reason"] == "failed"]
-                a, b = v["finest_pair_dx_m"]
-                parts.append(
-                    f"{law}: {' / '.join(fmt(x['runout_m']) for x in ran)} m at dx "
-                    f"{' / '.join(fmt(x['dx_m']) for x in ran)} m (wall {' / '.join(fmt(x['wall_time_s'], 3) for x in ran)} s)"
-                    + (f"; at {', '.join(fmt(x['dx_m']) for x in failed)} m the run failed" if failed else "")
-                    + f"; from {fmt(a)} to {fmt(b)} m it moves by {100 * v['finest_pair_change']:+.1f} %, so it is "
-                    + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} %, and this run "
-                    f"(dx {fmt(v['this_dx_m'])} m) is {100 * v['this_vs_finest']:+.0f} % from the finest")
-            md += ["How far the SPH front travel is converged in particle spacing (`benchmarks/ruedlingen_sph_runout.py "
-                   "--dx`; sph/README.md, \"Density floor\"): " + "; ".join(parts) + ".", ""]
+        para = markdown_runout_spacing(rep)
+        if para:
+            md += [para, ""]
     if rep["status"] == "failed":
         fm = rep["failed_mass"]
         md += ["## Failed mass", ""]

@@ -25,7 +25,12 @@ Outputs (into ``runout/``): ``transition.json`` and the folder ``transition/`` (
 - Travel bound and end time (CHOICE): the mass's centroid cannot travel further horizontally
   than its drop height to the lowest terrain point downslope over a minimal friction
   coefficient, L = H / MU_MIN (energy line; MU_MIN = 0.1, below the Heim ratio H/L of ~0.2-0.6
-  of small debris slides); the bed reaches L + the mass's half-length beyond the centroid. The
+  of small debris slides); the bed reaches H / BED_MU_MIN + the mass's half-length beyond the
+  centroid, BED_MU_MIN = 0.05: the front, the position beyond which 1 % of the mass lies, is not
+  the centroid, and a thin front sheet runs past the centroid's energy line (on the default
+  Ruedlingen mass at dx 0.15 m the saturation law's front ran to H/L 0.082 from the scarp top, and
+  the bed sized with 0.1 had to be doubled twice, each time repeating the run from t = 0: 117 of
+  its 205 s in `make run`, 2026-12-21). The
   end time is T = min(runout.end_time, END_FACTOR x L_path / sqrt(2 g H)), L_path the path
   length (H and L), END_FACTOR = 4: the time to cover the bound at a quarter of the frictionless
   speed from the drop height. Propagation stops earlier by the kinetic-energy criterion
@@ -61,6 +66,7 @@ from slidechain.core.physics import G, RHO_WATER, bulk_density
 
 # CHOICEs of the stop and of the bed (module docstring)
 MU_MIN = 0.1             # minimal friction coefficient of the energy line (travel bound H / MU_MIN)
+BED_MU_MIN = 0.05        # the same for the front: the bed reaches H / BED_MU_MIN beyond the centroid
 END_FACTOR = 4.0         # end time = END_FACTOR x path / sqrt(2 g H)
 STOP_KE_FRACTION = 0.01  # stop when KE < 1 % of its peak ...
 STOP_HOLD_TIME = 0.5     # ... for 0.5 s
@@ -83,6 +89,16 @@ FRONT_MASS_FRACTION = 0.01
 # spread of runs whose particles are moved by 1 um (14 % with 0.05, 33 % with 0.25). The bound of
 # a soil that does not dilate, 1.0, is a model change (+60 % runout, measured), not a guard.
 DENSITY_FLOOR = 0.25
+# The bed of the failed mass (BED_FRICTION): by default (runout.bed_friction_angle 0) the paper's,
+# the rheology's own shear at the wall through the Navier slip length runout.slip_length. With
+# bed_friction_angle phi_b > 0 it is a Coulomb contact instead (slidechain-sph walls.friction
+# tan(phi_b) on free-slip walls): the tangential reaction of the terrain on a particle is at most
+# tan(phi_b) times its normal reaction (the dummy particles' pressure force and the wall guard's
+# impact), and the rheology acts inside the mass. It brakes the cohesionless sheet one or two
+# particles thick that carries no pressure (tension cut-off) and so feels no shear from the
+# rheology (on Ruedlingen it glides ~200 m over the guard), but it does not make the runout
+# converge in spacing: the friction acts on the particles next to the bed, and what the mass above
+# them feels of it is limited by the rheology's shear between them (sph/README.md, "Bed friction").
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
 SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
 P_MIN_DEFAULT = 10.0     # the SPH's and the OpenFOAM library's pressure floor (Pa)
@@ -165,15 +181,15 @@ def extend_bed(terrain: np.ndarray, downslope: str, bed_end_x: float) -> np.ndar
 
 def travel_bound(poly: np.ndarray, pts: np.ndarray, terrain: np.ndarray, downslope: str) -> dict:
     """Drop height H of the centroid to the lowest terrain point downslope, the energy-line
-    bound of the centroid's horizontal travel L = H / MU_MIN, the bed end and the end time
-    (module docstring)."""
+    bound of the centroid's horizontal travel L = H / MU_MIN, the bed end (H / BED_MU_MIN beyond
+    the centroid, and half the mass's length) and the end time (module docstring)."""
     c = pts.mean(axis=0)   # the centroid of the particles (of the mass)
     sign = -1.0 if downslope == "-x" else 1.0
     down = terrain[sign * (terrain[:, 0] - c[0]) >= 0]
     H = max(float(c[1] - down[:, 1].min()), 1e-3)
     L = H / MU_MIN
     half = 0.5 * float(poly[:, 0].max() - poly[:, 0].min())
-    bed_end = float(c[0] + sign * (L + half))
+    bed_end = float(c[0] + sign * (H / BED_MU_MIN + half))
     T = END_FACTOR * float(np.hypot(H, L)) / np.sqrt(2 * G * H)
     return {"drop_height_m": H, "travel_bound_m": L, "bed_end_x": bed_end, "end_time_estimate_s": T}
 
@@ -228,6 +244,8 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
     mat_name = scene["section"]["layers"][layer]["material"]
     grain = scene["materials"][mat_name].get("grain") or {
         "particle_density": 2650.0, "porosity": 0.4, "diameter": 5.0e-4}
+    bed_phi = float(ro.get("bed_friction_angle", 0.0))
+    bed_mu = float(np.tan(np.radians(bed_phi)))
     with open(cdir / "particles.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["x", "y", "S"])
@@ -265,8 +283,10 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
             # 2026-12-16), which pulls particles into the bed and, with the wall guard, blew up.
             "tension_cutoff": True,
             "density_floor": DENSITY_FLOOR,
-            "walls": {"boundary": "navier_slip", "slip_length": ro["slip_length"],
-                      "terrain": "terrain.csv"},
+            # the bed: a Coulomb contact (bed_mu > 0, the rheology acting inside the mass), else
+            # the rheology's own shear through the Navier slip length (BED_FRICTION CHOICE above)
+            "walls": ({"boundary": "free_slip", "friction": bed_mu, "terrain": "terrain.csv"} if bed_mu > 0
+                      else {"boundary": "navier_slip", "slip_length": ro["slip_length"], "terrain": "terrain.csv"}),
             "output": {"front_direction": downslope, "frame_interval": frame_interval(ro),
                        "front_mass_fraction": FRONT_MASS_FRACTION},
             "domain": [x_lo - width, x_hi + width,
@@ -291,6 +311,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
         "mean_S_particles": float(S.mean()),
         "mean_S_failed_mass": failure.get("mean_S"),
         "material": mat_name,
+        "bed_friction_angle_deg": float(bed_phi),
         "front_direction": downslope,
         "cases": cases,
         "particles_file": f"{CASE_DIR}/particles.csv",

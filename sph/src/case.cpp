@@ -236,6 +236,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
     c.slip_length = w.num("slip_length", 0, 0, inf);
     c.wall_layers = static_cast<int>(w.num("layers", 0, 0, 20));
     c.wall_clearance = w.num("clearance", 0.25, 0, 0.5);
+    c.wall_friction = w.num("friction", 0.0, 0, 2);
     if (w.has("terrain")) {
       const Json& t = w.get("terrain");
       std::vector<std::string> files;

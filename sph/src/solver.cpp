@@ -553,6 +553,8 @@ void Solver::momentum_impl() {
   const double Vw = dx_ * dx_, e2 = eta2_;
   const double av = c_.artificial_viscosity, avc = av * kernel_.h * c0_;
   const double gx = c_.gx, gy = c_.gy;
+  // the bed's Coulomb friction needs the step its velocity change is limited to (none before the first)
+  const double dt_step = dt_, mu_bed = dt_ > 0.0 ? c_.wall_friction : 0.0;
   const double *u = f_.u.data(), *v = f_.v.data(), *rho = f_.rho.data(), *P = f_.P.data(), *m = f_.m.data(),
                *mu = f_.mu.data(), *V = f_.V.data();
   const double *wpr = w_.pr.data(), *wrho = w_.rho.data(), *ug = w_.ug.data(), *vg = w_.vg.data();
@@ -612,6 +614,21 @@ void Solver::momentum_impl() {
       }
       ax += Vw * wx;
       ay += Vw * wy;
+      if (mu_bed > 0.0) {
+        // Coulomb friction of the bed on the wall's normal reaction (walls.friction): the wall
+        // pressure force a_w points along the wall normal; the velocity along the wall, normal to
+        // a_w, loses mu |a_w| per unit time, at most all of it within the step (no reversal)
+        const double awx = Vw * wx, awy = Vw * wy, aw = std::sqrt(awx * awx + awy * awy);
+        if (aw > 0.0) {
+          const double nx = awx / aw, ny = awy / aw, un = ui * nx + vi * ny;
+          const double utx = ui - un * nx, uty = vi - un * ny, ut = std::sqrt(utx * utx + uty * uty);
+          if (ut > 0.0) {
+            const double af = std::min(mu_bed * aw, ut / dt_step);
+            ax -= af * utx / ut;
+            ay -= af * uty / ut;
+          }
+        }
+      }
       if (Viscous) {
         const double c = -Vw * 2.0 * mui / rhoi;
         ax += c * wvx;
@@ -814,7 +831,7 @@ void Solver::step() {
     std::vector<long> moved(nch, 0);
     pool_->run(n0, kStream, [&](size_t b_, size_t e_, size_t ch, int) {
       long k = 0;
-      for (size_t i = b_; i < e_; ++i) k += guard_.correct(f_.x[i], f_.y[i], f_.u[i], f_.v[i], clear);
+      for (size_t i = b_; i < e_; ++i) k += guard_.correct(f_.x[i], f_.y[i], f_.u[i], f_.v[i], clear, c_.wall_friction);
       moved[ch] = k;
     });
     for (long k : moved) wall_corrections_ += k;

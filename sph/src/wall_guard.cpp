@@ -83,7 +83,7 @@ bool WallGuard::distance(double px, double py, double& s, double& cx, double& cy
   return true;
 }
 
-bool WallGuard::correct(double& x, double& y, double& u, double& v, double clearance) const {
+bool WallGuard::correct(double& x, double& y, double& u, double& v, double clearance, double friction) const {
   bool moved = false;
   // two passes: at a concave corner the push out of one segment can bring the particle within
   // the clearance of the other
@@ -93,7 +93,15 @@ bool WallGuard::correct(double& x, double& y, double& u, double& v, double clear
     x = cx + clearance * nx;
     y = cy + clearance * ny;
     const double vn = u * nx + v * ny;
-    if (vn < 0.0) { u -= vn * nx; v -= vn * ny; }
+    if (vn < 0.0) {
+      u -= vn * nx; v -= vn * ny;  // now tangential
+      if (friction > 0.0) {
+        // Coulomb: the tangential impulse is at most friction x the normal impulse -vn
+        const double vt = std::hypot(u, v), dv = -friction * vn;
+        const double f = vt > dv ? 1.0 - dv / vt : 0.0;
+        u *= f; v *= f;
+      }
+    }
     moved = true;
   }
   return moved;

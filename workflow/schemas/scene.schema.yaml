@@ -371,6 +371,7 @@ properties:
       particle_spacing: {type: number, exclusiveMinimum: 0, default: 0.01, description: "SPH initial particle spacing (m).", maximum: 10}
       end_time: {type: number, exclusiveMinimum: 0, default: 5.0, description: "Longest propagation time (s).", maximum: 1.0e+5}
       slip_length: {type: number, minimum: 0, default: 0.009, description: "Navier slip length l_s at the bed (m); paper: 0.009.", maximum: 100}
+      bed_friction_angle: {type: number, minimum: 0, maximum: 60, default: 0.0, description: "SPH bed of the failed mass: 0, the rheology's shear at the wall through slip_length (the paper's); > 0, a Coulomb contact of this friction angle (deg) on free-slip walls, the rheology acting inside the mass (slidechain/runout/transition.py, sph/README.md 'Bed friction')."}
       bingham_yield_stress: {type: number, minimum: 0, default: 100.0, description: "Bingham yield stress tau_y (Pa).", maximum: 1.0e+8}
       bingham_viscosity: {type: number, exclusiveMinimum: 0, default: 1.0, description: "Bingham plastic viscosity mu_B (Pa s).", maximum: 1.0e+8}
       bingham_M: {type: number, minimum: 1, default: 1.0e+4, description: "Bi-viscous factor M (eq. 17).", maximum: 1.0e+8}

@@ -53,6 +53,7 @@ struct Case {
   std::vector<Polyline> polylines;
   int wall_layers = 0;        // 0: ceil(2 h / dx)
   double wall_clearance = 0.25;  // non-penetration guard of polyline walls, in dx (0: off)
+  double wall_friction = 0.0;    // Coulomb coefficient of the guard's impact (0: tangentially free)
   // domain
   bool periodic_x = false;
   double periodic_x0 = 0.0, periodic_x1 = 0.0;

@@ -8,7 +8,11 @@
 // through a few layers of wall particles in one impact; once behind the surface the wall no
 // longer acts on it and it falls out of the domain. The guard is the last line: it moves such a
 // particle back to `clearance` in front of the surface along the normal and removes its velocity
-// into the wall (an inelastic impact), and it counts every correction (metrics.json).
+// into the wall (an inelastic impact), and it counts every correction (metrics.json). With a
+// friction coefficient mu the impact is a Coulomb contact: the tangential velocity loses
+// min(|u_t|, mu |u_n|), |u_n| the normal velocity removed. A sheet one or two particles thick
+// resting on the guard (no pressure under a tension cut-off, so no frictional stress from the
+// rheology) then slides with the basal friction mu g cos(theta) instead of gliding freely.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -29,8 +33,9 @@ class WallGuard {
   // running off the end of a terrain falls freely).
   bool distance(double px, double py, double& s, double& cx, double& cy, double& nx, double& ny) const;
   // Corrects particle i (position and velocity) when it lies less than `clearance` in front of
-  // the surface or behind it. Returns true when it moved the particle.
-  bool correct(double& x, double& y, double& u, double& v, double clearance) const;
+  // the surface or behind it, with Coulomb friction `friction` on the impact (0: tangentially
+  // free). Returns true when it moved the particle.
+  bool correct(double& x, double& y, double& u, double& v, double clearance, double friction = 0.0) const;
 
  private:
   std::vector<double> ax_, ay_, bx_, by_, nx_, ny_;  // segments and their unit left normals
