@@ -298,3 +298,32 @@ def test_report_says_how_much_of_the_sph_deposit_is_a_thin_sheet(wet_report):
     assert 0 <= r["thin_length_m"] <= r["deposit_length_m"]
     assert r["deposit_max_thickness_m"] >= rp.THIN_LAYERS * dx or r["thin_particle_fraction"] == 1.0
     assert f"{law}: {100 * r['thin_particle_fraction']:.0f} % over {rp.fmt(r['thin_length_m'], 3)} m" in md
+
+
+def test_sph_peak_speed_leaves_out_particles_that_ran_off_the_bed(tmp_path):
+    """The report's SPH peak velocity is the flow's: a particle past the end of the bed the run
+    used (sph_<law>/terrain.csv) falls freely until it leaves the domain, so its speed (here 30
+    m/s) is left out; the fastest particle over the bed (7 m/s, frame 1) is the peak."""
+    import meshio
+
+    d = tmp_path / "sph_saturation_power_law"
+    (d / "frames").mkdir(parents=True)
+    (d / "terrain.csv").write_text("x,y\n-10,0\n10,0\n")
+    (d / "case.json").write_text(json.dumps({"dx": 0.5}))
+    (d / "deposit.csv").write_text("x,thickness,count\n0,0.5,2\n")
+    (d / "series.csv").write_text("t,kinetic_energy\n0,0\n1,5\n2,0.01\n")
+    frames = []
+    for k, (t, x, u) in enumerate(((0.0, [0.0, 1.0], [0.0, 0.0]), (1.0, [-5.0, 2.0], [7.0, 3.0]),
+                                   (2.0, [-12.0, 2.0], [30.0, 1.0]))):
+        pts = np.array([[x[0], 0.5, 0.0], [x[1], 0.5, 0.0]])
+        vel = np.array([[u[0], 0.0, 0.0], [u[1], 0.0, 0.0]])
+        name = f"frames/frame_{k:05d}.vtu"
+        meshio.write(d / name, meshio.Mesh(pts, [("vertex", np.array([[0], [1]]))], point_data={"velocity": vel},
+                                           field_data={"TimeValue": np.array([t])}))
+        frames.append(name)
+    (d / "metrics.json").write_text(json.dumps({
+        "status": "ok", "frames": frames, "t_end": 2.0, "stop_reason": "ke_below_fraction", "front_initial": 1.0,
+        "front_final": -5.0, "peak_ke": 5.0, "final_ke": 0.01, "removed_particles": 0, "particles": 2,
+        "wall_time_s": 1.0, "steps": 10}))
+    r = rp.sph_runout(d, (1.0, 1.0), np.array([[-10.0, 0.0], [10.0, 0.0]]))
+    assert r["peak_velocity_m_s"] == 7.0   # frame 1; with the falling particle it would be 30

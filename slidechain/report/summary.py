@@ -23,7 +23,9 @@ Definitions used on the page:
   centroid's H/L (drop of the centroid over its horizontal travel) is given beside it;
 - stop time: the first time after the kinetic-energy peak from which KE stays below
   STOP_FRACTION of its peak to the end (none: still moving at the end of the run);
-- peak velocity: SPH, the largest particle speed over the frames (every runout.frame_interval);
+- peak velocity: SPH, the largest speed over the frames (every runout.frame_interval) of the
+  particles over the bed the run used (``sph_<law>/terrain.csv``): one that ran off the bed's end
+  falls freely until it leaves the domain, and its speed is not the flow's;
   interFoam, the largest |U| in cells with alpha > 0.5 over the written times.
 
 Entry: ``python -m slidechain write_report SCENE_JSON SCENE_YAML RESULTS_DIR REPORT_DIR [BENCH_TSV ...]``;
@@ -161,11 +163,15 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
         return {"status": m.get("status"), "reason": m.get("reason")}
     s = read_columns(d / "series.csv")
     k = int(np.argmax(s["kinetic_energy"]))
+    bed = read_array(d / "terrain.csv") if (d / "terrain.csv").exists() else terrain
+    lo, hi = float(bed[:, 0].min()), float(bed[:, 0].max())
     speeds, times, cent = [], [], []
     for f in m["frames"]:
         fr = meshio.read(d / f)
         v = np.asarray(fr.point_data["velocity"], float)[:, :2]
-        speeds.append(float(np.max(np.hypot(v[:, 0], v[:, 1]))) if len(v) else 0.0)
+        x = np.asarray(fr.points, float)[:, 0]
+        on = (x >= lo) & (x <= hi)   # over the bed, not falling off its end
+        speeds.append(float(np.max(np.hypot(v[on, 0], v[on, 1]))) if on.any() else 0.0)
         times.append(float(np.asarray(fr.field_data.get("TimeValue", [np.nan])).ravel()[0]))
         cent.append(np.asarray(fr.points, float)[:, :2].mean(axis=0))
     kp = int(np.argmax(speeds))
