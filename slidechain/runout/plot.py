@@ -7,8 +7,9 @@ Inputs: ``scene.json``, ``stability/failure.json`` (slip polyline, failed polygo
   four frames per rheology (Figure 12);
 - ``runout_deposit.png``: the initial mass and the slip surface beside the final deposit of each
   rheology (Figure 13);
-- ``runout_series.png``: kinetic energy, front position and the largest particle speed (at the
-  frames) against time, one line per rheology (Figure 14).
+- ``runout_series.png``: kinetic energy, front position and the largest speed of a particle over
+  the bed (at the frames; one that ran off the bed's end falls freely) against time, one line per
+  rheology (Figure 14).
 A scene that did not fail gets a one-panel figure of each saying so (the rule's outputs exist).
 Entry: ``python -m slidechain plot_runout SCENE_JSON STABILITY_DIR RUNOUT_DIR REPORT_DIR``.
 """
@@ -150,10 +151,13 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
         a1.plot(s["t"], s["kinetic_energy"], color=f"C{k}", label=law)
         a2.plot(s["t"], s["front"], color=f"C{k}", label=law)
         fr = frames[law]
-        a3.plot([f[0] for f in fr], [float(f[2].max()) for f in fr], "o-", ms=3, color=f"C{k}", label=law)
+        # over the bed the run used: a particle past its end falls freely (report: peak velocity)
+        lo, hi = float(beds[law][:, 0].min()), float(beds[law][:, 0].max())
+        top = [float(f[2][(f[1][:, 0] >= lo) & (f[1][:, 0] <= hi)].max(initial=0.0)) for f in fr]
+        a3.plot([f[0] for f in fr], top, "o-", ms=3, color=f"C{k}", label=law)
     a1.set_ylabel("kinetic energy (J/m)")
     a2.set_ylabel("front tip x (m)")
-    a3.set_ylabel("largest particle speed (m/s)")
+    a3.set_ylabel("largest particle speed\nover the bed (m/s)")
     a3.set_xlabel("t since failure (s); speed at the frames")
     a1.legend(fontsize=8)
     a1.set_title(f"{name}: SPH kinetic energy, front and peak speed")
