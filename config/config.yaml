@@ -181,8 +181,9 @@ runout:
   # CHOICE (run time): interFoam, cells 0.5 m (0.3 m took 94 s of wall time per simulated 1.7 s
   # on the 2-core machine, 2026-12-16), cross-checks the sliding phase only, the first 3 s (the
   # mass reaches the foot of the slope at ~2.5 s); its mesh covers the section, not the bench
-  # the SPH extends. Not converged (issue 14): 0.35 / 0.25 m cells raise the peak KE by 6 / 21 %
-  # and bring KE(t) within 8.5 / 4.1 % of the SPH's peak (10.3 % at 0.5 m), in
+  # the SPH extends. Not converged (issue 14): 0.35 / 0.25 / 0.18 / 0.125 m cells raise the KE
+  # at 3 s by 6 / 21 / 36 / 48 % (the last two 233 / 534 s of wall time); the centroid travel
+  # closes in on the SPH's (-19 % at 0.5 m, -2.9 % at 0.125 m), in
   # benchmarks/results/interfoam_runout_resolution_ruedlingen.json.
   interfoam_cell_size: 0.5
   interfoam_end_time: 3.0
