@@ -53,7 +53,7 @@ struct Case {
   std::vector<Polyline> polylines;
   int wall_layers = 0;        // 0: ceil(2 h / dx)
   double wall_clearance = 0.25;  // non-penetration guard of polyline walls, in dx (0: off)
-  double wall_friction = 0.0;    // Coulomb coefficient of the guard's impact (0: tangentially free)
+  double wall_friction = 0.0;    // Coulomb coefficient of the bed: on the dummies' pressure force and the guard's impact (0: off)
   // domain
   bool periodic_x = false;
   double periodic_x0 = 0.0, periodic_x1 = 0.0;
