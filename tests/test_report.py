@@ -327,3 +327,13 @@ def test_sph_peak_speed_leaves_out_particles_that_ran_off_the_bed(tmp_path):
         "wall_time_s": 1.0, "steps": 10}))
     r = rp.sph_runout(d, (1.0, 1.0), np.array([[-10.0, 0.0], [10.0, 0.0]]))
     assert r["peak_velocity_m_s"] == 7.0   # frame 1; with the falling particle it would be 30
+
+
+def test_bed_sentence_names_the_bed_the_transition_wrote():
+    """The runout section says which SPH bed ran (transition.json bed_friction_angle_deg): the
+    Navier slip bed at 0, a Coulomb contact with its angle and tan otherwise, nothing for a
+    transition.json written before the key existed."""
+    assert "Navier slip" in rp.bed_sentence(0.0)
+    s = rp.bed_sentence(30.0)
+    assert "Coulomb contact of friction angle 30 deg (tan 0.577" in s and "Navier" not in s
+    assert rp.bed_sentence(None) == ""

@@ -163,14 +163,14 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
         return {"status": m.get("status"), "reason": m.get("reason")}
     s = read_columns(d / "series.csv")
     k = int(np.argmax(s["kinetic_energy"]))
+    from slidechain.runout.sph import over_bed
+
     bed = read_array(d / "terrain.csv") if (d / "terrain.csv").exists() else terrain
-    lo, hi = float(bed[:, 0].min()), float(bed[:, 0].max())
     speeds, times, cent = [], [], []
     for f in m["frames"]:
         fr = meshio.read(d / f)
         v = np.asarray(fr.point_data["velocity"], float)[:, :2]
-        x = np.asarray(fr.points, float)[:, 0]
-        on = (x >= lo) & (x <= hi)   # over the bed, not falling off its end
+        on = over_bed(np.asarray(fr.points, float)[:, 0], bed)
         speeds.append(float(np.max(np.hypot(v[on, 0], v[on, 1]))) if on.any() else 0.0)
         times.append(float(np.asarray(fr.field_data.get("TimeValue", [np.nan])).ravel()[0]))
         cent.append(np.asarray(fr.points, float)[:, :2].mean(axis=0))
@@ -623,8 +623,8 @@ def bed_sentence(phi: float | None) -> str:
     """What the SPH bed of the failed mass is (slidechain/runout/transition.py, BED_FRICTION)."""
     if phi:
         return (f"SPH bed: a Coulomb contact of friction angle {fmt(phi, 3)} deg (tan {fmt(np.tan(np.radians(phi)), 3)}; "
-                "runout.bed_friction_angle, by default the failed material's friction_angle), the rheology acting "
-                "inside the mass; interFoam: the rheology at a no-slip bed.")
+                "runout.bed_friction_angle), the rheology acting inside the mass; interFoam: the rheology at a "
+                "no-slip bed.")
     if phi is None:
         return ""
     return "SPH bed: the rheology's own shear through the Navier slip length (runout.bed_friction_angle 0)."

@@ -22,6 +22,7 @@ import numpy as np
 
 from slidechain.core.tables import read_array
 from slidechain.core.plotstyle import message_figure, use
+from slidechain.runout.sph import over_bed
 
 NAMES = ("runout_snapshots.png", "runout_deposit.png", "runout_series.png")
 
@@ -151,9 +152,8 @@ def plot(scene: dict, stability: Path, runout: Path, report: Path) -> None:
         a1.plot(s["t"], s["kinetic_energy"], color=f"C{k}", label=law)
         a2.plot(s["t"], s["front"], color=f"C{k}", label=law)
         fr = frames[law]
-        # over the bed the run used: a particle past its end falls freely (report: peak velocity)
-        lo, hi = float(beds[law][:, 0].min()), float(beds[law][:, 0].max())
-        top = [float(f[2][(f[1][:, 0] >= lo) & (f[1][:, 0] <= hi)].max(initial=0.0)) for f in fr]
+        # over the bed the run used, as the report's peak velocity
+        top = [float(f[2][over_bed(f[1][:, 0], beds[law])].max(initial=0.0)) for f in fr]
         a3.plot([f[0] for f in fr], top, "o-", ms=3, color=f"C{k}", label=law)
     a1.set_ylabel("kinetic energy (J/m)")
     a2.set_ylabel("front tip x (m)")

@@ -47,6 +47,12 @@ BED_MARGIN = 3.0      # spacings between the final front and the bed's end that 
 STOPPED_BY = {"ke_below_fraction": "kinetic_energy", "end_time": "end_time"}
 
 
+def over_bed(x: np.ndarray, bed: np.ndarray) -> np.ndarray:
+    """Which of the particles at x lie over the bed polyline (x, y rows): one past its end falls
+    freely until it leaves the domain, so its speed is not the flow's (report, runout figures)."""
+    return (x >= bed[:, 0].min()) & (x <= bed[:, 0].max())
+
+
 def clear_outputs(outdir: Path) -> None:
     """Remove an earlier run's frames and results, so that the folder holds this run's only."""
     shutil.rmtree(outdir / "frames", ignore_errors=True)

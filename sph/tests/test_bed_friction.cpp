@@ -61,9 +61,10 @@ struct Travel {
   double along = 0;     // the centroid's travel down the plane (m)
   long corrections = 0; // wall-guard corrections
 };
-Travel sheet_travel(double mu, double theta_deg, double u0, double end_time, int rows = 1, double visc = 1e-3,
-                    double dx = 0.05, int n = 20) {
+Travel sheet_travel(double mu, double theta_deg, double u0, double end_time, int rows = 1, double visc = 1e-3) {
   cases::Built b;
+  const double dx = 0.05;
+  const int n = 20;
   const double th = theta_deg * M_PI / 180.0, c = std::cos(th), s = std::sin(th);
   b.c.dx = dx;
   b.c.end_time = end_time;
