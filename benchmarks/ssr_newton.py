@@ -15,6 +15,9 @@ Writes benchmarks/results/ssr_newton.{json,csv}, with the load average before an
 (benchmarks/results/ssr_newton_nmaxit12.* is the same run with the first default -ssr.nmaxit 12).
 Usage: python benchmarks/ssr_newton.py [--quick]   (--quick: no tolerance variants, no Park)
        python benchmarks/ssr_newton.py --apex   (only the apex study below)
+       python benchmarks/ssr_newton.py --associated   (Newton with associated flow, the energy line
+           search and a 50 Pa cohesion floor on every case and the Park wet search, under a change of
+           the Newton tolerance and of the cutting; benchmarks/results/ssr_newton_associated.json)
 
 Apex study (--apex, benchmarks/results/ssr_newton_apex.json): why Newton stalls where c' = 0. One
 Newton trial at SRF 1.45 (below the analytic 1.586) on the cohesionless slope's mesh with the
@@ -70,19 +73,24 @@ def row_of(key: str, method: str, setting: str, s: dict, load0: float) -> dict:
             "reference": ref, "error": s["factor_of_safety"] - ref, "test_tolerance": tol,
             "within_test_tolerance": abs(s["factor_of_safety"] - ref) <= tol,
             "trials": s["trials"], "iterations": int(sum(r["iterations"] for r in curve)),
-            "load_steps": nw.get("load_steps", 0) if method == "newton" else "",
-            "load_cuts": nw.get("load_cuts", 0) if method == "newton" else "",
-            "factorisations": nw.get("factorisations", 0) if method == "newton" else 1,
+            "load_steps": nw.get("load_steps", 0) if method.startswith("newton") else "",
+            "load_cuts": nw.get("load_cuts", 0) if method.startswith("newton") else "",
+            "factorisations": nw.get("factorisations", 0) if method.startswith("newton") else 1,
             "wall_s": s["process_wall_s"], "cpu_s": s["cpu_s"], "loadavg_before": load0, "loadavg_after": os.getloadavg()[0]}
+
+
+def case_input(tmp: Path, key: str) -> tuple[Path, Path]:
+    """A verification case's test mesh (its folder) and SSR input file under tmp/key."""
+    size, surface = MESH[key]
+    md = tmp / key / "mesh"
+    info = st.build_section_mesh(REF[key]["scene"], md, size, surface)
+    return md, si.write_input(tmp / key / "ssr.in", REF[key]["scene"], info["tags"])
 
 
 def verification(tmp: Path, quick: bool) -> list[dict]:
     rows = []
     for key in MESH:
-        size, surface = MESH[key]
-        md = tmp / key / "mesh"
-        info = st.build_section_mesh(REF[key]["scene"], md, size, surface)
-        inp = si.write_input(tmp / key / "ssr.in", REF[key]["scene"], info["tags"])
+        md, inp = case_input(tmp, key)
         seen = set()
         for method, setting, num, extra in SETTINGS:
             if quick and method in seen:
@@ -224,6 +232,72 @@ def apex_study(tmp: Path) -> list[dict]:
     return rows
 
 
+ASSOC = {"method": "newton", "flow_rule": "associated", "newton_line_search": "energy", "min_cohesion": 50.0}
+ASSOC_SETTINGS = [("ntol 1e-6", []), ("ntol 1e-8", ["-ssr.ntol", "1e-8"]),
+                  ("nmaxit 15, dlammin 1/16", ["-ssr.nmaxit", "15", "-ssr.dlammin", "0.0625"])]
+
+
+def associated(tmp: Path) -> list[dict]:
+    """Newton with associated flow, the energy line search and a 50 Pa cohesion floor (schema
+    stability.flow_rule / newton_line_search / min_cohesion) on every case, under a change of the
+    Newton tolerance and of the cutting (iterations a step, load-step floor): the F_S band."""
+    rows = []
+    for key in MESH:
+        md, inp = case_input(tmp, key)
+        floors = (50.0, 100.0) if key == "infinite_slope" else (50.0,)
+        for cmin in floors:
+            for setting, extra in (ASSOC_SETTINGS if cmin == 50.0 else ASSOC_SETTINGS[:1]):
+                load0 = os.getloadavg()[0]
+                out = tmp / key / f"assoc_{cmin:g}_{len(rows)}"
+                s = st.run_ssr(md / "mesh.msh", inp, out, {**CASE_NUMERICS.get(key, {}), **ASSOC, "min_cohesion": cmin},
+                               extra=["-ssr.vtk", "0", *extra])
+                rows.append({**row_of(key, "newton_associated", setting, s, load0), "min_cohesion_Pa": cmin,
+                             "line_search_steps": s["newton"]["line_search_steps"]})
+                r = rows[-1]
+                print(f"{key} associated, c' floor {cmin:g} Pa ({setting}): F_S {r['fs']:.4f} (reference "
+                      f"{r['reference']:.4f}, error {r['error']:+.4f}); {r['trials']} trials, {r['iterations']} iterations, "
+                      f"{r['factorisations']} factorisations; {r['wall_s']:.1f} s wall, load {load0:.2f}", flush=True)
+    # the Park wet state: the scene's search (from Bishop), Newton associated
+    from slidechain.mesh import slope as mh
+    from slidechain.core import scene as sc
+    scene = sc.load_scene(ROOT / "config" / "scenes" / "park.yaml")
+    md = tmp / "park" / "mesh"
+    mh.build(scene, md)
+    field = tmp / "park" / "field.txt"
+    field.write_bytes(gzip.decompress((ROOT / "tests" / "data" / "park_wet_field_t13886.txt.gz").read_bytes()))
+    park_bishop = None
+    for setting, extra in (ASSOC_SETTINGS[0], ASSOC_SETTINGS[2]):
+        load0 = os.getloadavg()[0]
+        t0 = time.perf_counter()
+        numerics = {**scene["stability"], **ASSOC}
+        s = st.analyse(scene, md, tmp / "park" / f"assoc_{len(rows)}", numerics, field) if not extra else None
+        if extra:   # the same search with the cheaper cutting: Bishop start as analyse() does it
+            bish = park_bishop
+            n, search = st.search_start(numerics, {"factor_of_safety": bish})
+            s = st.run_ssr(md / "mesh.msh", tmp / "park" / f"assoc_{len(rows) - 1}" / "ssr.in", tmp / "park" / f"assoc_{len(rows)}",
+                           n, extra=["-ssr.vtk", "0", *search["extra_flags"], *extra])
+            s["bishop"] = {"factor_of_safety": bish}
+        else:
+            park_bishop = s["bishop"]["factor_of_safety"]
+        ref = s["bishop"]["factor_of_safety"]
+        curve = s["curve"]
+        rows.append({"case": "park_wet_t13886", "method": "newton_associated", "setting": setting, "fs": s["factor_of_safety"],
+                     "status": s["status"], "srf_converged": s["srf_last_converged"], "srf_failed": s["srf_first_failed"],
+                     "reference": ref, "error": s["factor_of_safety"] - ref, "test_tolerance": 0.02 * ref,
+                     "within_test_tolerance": abs(s["factor_of_safety"] - ref) <= 0.02 * ref, "trials": s["trials"],
+                     "iterations": int(sum(r["iterations"] for r in curve)), "load_steps": s["newton"]["load_steps"],
+                     "load_cuts": s["newton"]["load_cuts"], "factorisations": s["newton"]["factorisations"],
+                     "wall_s": time.perf_counter() - t0, "cpu_s": s["cpu_s"], "loadavg_before": load0,
+                     "loadavg_after": os.getloadavg()[0], "min_cohesion_Pa": 50.0,
+                     "line_search_steps": s["newton"]["line_search_steps"],
+                     "trial_seconds": [round(float(r["cpu_s"]), 2) for r in curve],
+                     "trial_converged": [int(r["converged"]) for r in curve]})
+        r = rows[-1]
+        print(f"Park wet associated ({setting}): F_S {r['fs']:.4f} (Bishop {ref:.4f}, {r['error'] / ref:+.1%}); {r['trials']} "
+              f"trials, {r['iterations']} iterations; {r['wall_s']:.1f} s wall, load {load0:.2f}", flush=True)
+    return rows
+
+
 def bands(rows: list[dict]) -> list[dict]:
     out = []
     for key in MESH:
@@ -236,6 +310,21 @@ def bands(rows: list[dict]) -> list[dict]:
 
 def main(argv: list[str]) -> int:
     quick = "--quick" in argv
+    if "--associated" in argv:
+        with tempfile.TemporaryDirectory() as tmpd:
+            rows = associated(Path(tmpd))
+        bnd = []
+        for key in (*MESH, "park_wet_t13886"):
+            fs = [r["fs"] for r in rows if r["case"] == key and r["min_cohesion_Pa"] == 50.0]
+            bnd.append({"case": key, "fs": fs, "band": max(fs) - min(fs)})
+            print(f"band {key}: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)})")
+        dest = ROOT / "benchmarks" / "results" / "ssr_newton_associated.json"
+        dest.write_text(json.dumps({"about": "Newton, associated flow, energy line search, 50 Pa cohesion floor "
+                                             "(benchmarks/ssr_newton.py --associated)", "host": platform.node(),
+                                    "cores": os.cpu_count(), "settings": ASSOC, "rows": rows, "bands": bnd,
+                                    "date": time.strftime("%Y-%m-%d %H:%M")}, indent=2) + "\n")
+        print(f"wrote {dest}")
+        return 0
     if "--apex" in argv:
         with tempfile.TemporaryDirectory() as tmpd:
             rows = apex_study(Path(tmpd))

@@ -101,6 +101,9 @@ BAD = [
      "time.output_times[0] = 30000.0", "must be <= time.end"),
     ("dilation_gt_friction", [(SAND + ["mechanical", "dilation_angle"], 40.0)],
      "materials.sand.mechanical.dilation_angle = 40.0", "must be <= friction_angle"),
+    ("energy_line_search_non_associated", [(["stability", "method"], "newton"),
+                                           (["stability", "newton_line_search"], "energy")],
+     "stability.newton_line_search = 'energy'", "needs stability.flow_rule = 'associated'"),
     # rain along the surface and inflow through a side (issue 12)
     ("rain_factor_on_no_flow", [(["boundaries", 1, "condition"], {"type": "no_flow", "rain_factor": 2.0})],
      "boundaries[1].condition.rain_factor = 2.0", "only rainfall and inflow take a rain_factor"),

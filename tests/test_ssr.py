@@ -79,6 +79,10 @@ def test_numerics_flags_from_schema_keys():
     flags = si.numerics_flags({"srf_initial": 0.8, "max_iterations": 500, "tolerance": 1e-4, "scan_times": 8})
     assert flags == ["-ssr.srf0", "0.8", "-ssr.maxit", "500", "-ssr.tol", "0.0001"]
     assert si.numerics_flags({"method": "newton"}) == ["-ssr.method", "newton"]
+    assert si.numerics_flags({"flow_rule": "associated", "min_cohesion": 50.0, "newton_line_search": "energy"}) == [
+        "-ssr.assoc", "1", "-ssr.cmin", "50.0", "-ssr.lsenergy", "1"]
+    assert si.numerics_flags({"flow_rule": "material", "min_cohesion": 0.0, "newton_line_search": "residual"}) == [
+        "-ssr.assoc", "0", "-ssr.cmin", "0.0", "-ssr.lsenergy", "0"]
 
 
 def test_bishop_griffiths_lane_example1():
@@ -247,7 +251,6 @@ def test_ssr_path_independent_and_criterion_recorded(freefem, tmp_path):
 def test_divergence_test_never_cuts_a_converging_trial(freefem, tmp_path):
     """Shadow mode on the cohesionless slope (whose failed trials the test catches): the test is
     evaluated but the trials run to the cap; no trial where it fired converged, and it fired."""
-    case = REF["infinite_slope"]
     s = ssr_case("infinite_slope", tmp_path, {"srf_initial": 1.6, "srf_step": 0.04, "diverge_window": 50})
     assert s["status"] == "ok"
     d = tmp_path / "shadow"
@@ -361,10 +364,12 @@ def test_ssr_bit_reproducible_on_the_park_mesh(freefem, tmp_path):
 
 # ------------------------------------------------------------------------------ Newton (-ssr.method newton)
 # Newton-Raphson with the consistent tangent, line search and load steps (issue 15; docs/stability.md,
-# "Known limit"). It holds the tolerances on the cohesive Griffiths & Lane slopes; on the c' = 0
-# cases (the cohesionless slope, Park's sand) it stalls far below the collapse SRF, so the default
-# stays initial_stiffness. The strict xfails state what Newton should do there and measure that it
-# does not yet; one that starts passing fails the suite, so whoever fixes Newton updates them.
+# "Newton (issue 15)"). It holds the tolerances on the cohesive Griffiths & Lane slopes; on the c' = 0
+# cases (the cohesionless slope, Park's sand) it stalls far below the collapse SRF with the
+# material's flow rule (psi = 0), so the default stays initial_stiffness. The strict xfails state
+# what Newton should do there with psi = 0 and measure that it does not yet; one that starts passing
+# fails the suite, so whoever fixes Newton updates them. With associated flow, the energy line search
+# and a cohesion floor it converges there: the tests at the end of this file.
 def test_ssr_newton_griffiths_lane_example1(freefem, tmp_path):
     """Newton on Example 1 (h = 1 m): F_S within the initial-stiffness test's tolerance of the
     reference (1.38 +- 0.04, ssr_references.json; 1.3984 measured with ntol 1e-6 and 1e-8 alike,
@@ -389,13 +394,15 @@ def test_ssr_newton_griffiths_lane_example1(freefem, tmp_path):
     assert s["newton"]["factorisations"] == sum(r["factorisations"] for r in s["curve"])
 
 
-def newton_trial(key: str, srf: float, tmp: Path, extra: tuple = ()) -> dict:
+def newton_trial(key: str, srf: float, tmp: Path, extra: tuple = (), numerics: dict | None = None) -> dict:
     """One Newton trial (curve.csv row) of a verification case on its test mesh."""
     case = REF[key]
     size, surface = MESH[key]
-    info = st.build_section_mesh(case["scene"], tmp / "mesh", size, surface)
-    inp = si.write_input(tmp / "ssr.in", case["scene"], info["tags"])
-    r = st.run_ssr(tmp / "mesh" / "mesh.msh", inp, tmp / "n", {"method": "newton"},
+    if not (tmp / "mesh" / "mesh.msh").exists():
+        st.build_section_mesh(case["scene"], tmp / "mesh", size, surface)
+    tags = json.loads((tmp / "mesh" / "tags.json").read_text())
+    inp = si.write_input(tmp / "ssr.in", case["scene"], tags)
+    r = st.run_ssr(tmp / "mesh" / "mesh.msh", inp, tmp / f"n_{srf}_{len(extra)}", numerics or {"method": "newton"},
                    extra=["-ssr.srf", str(srf), "-ssr.vtk", "0", *extra])["curve"][0]
     print(r)
     return r
@@ -412,7 +419,7 @@ def test_ssr_newton_griffiths_lane_example2(freefem, tmp_path):
 
 
 NEWTON_XFAIL = ("Newton stalls on this c' = 0 case far below the collapse SRF (line search at alpha 0.1-1e-5, "
-                "load steps only rescale a c' = 0 problem; docs/stability.md, \"Known limit\")")
+                "load steps only rescale a c' = 0 problem; docs/stability.md, \"Newton (issue 15)\")")
 
 
 @pytest.mark.xfail(strict=True, reason=NEWTON_XFAIL)
@@ -433,3 +440,56 @@ def test_ssr_newton_park_wet_converges_below_collapse(freefem, tmp_path):
                    extra=["-ssr.srf", "1.2", "-ssr.vtk", "0", "-ssr.dlammin", "0.25"])["curve"][0]
     print(r)
     assert r["converged"] == 1
+
+
+# Newton with associated flow, the energy line search and a cohesion floor (schema stability.flow_rule,
+# newton_line_search, min_cohesion; docs/stability.md, "Newton, associated"): what makes the c' = 0
+# cases above converge. Failed trials here use the cheaper cutting (15 iterations a step, load-step
+# floor 1/16), which gives the same F_S as the default on Example 1 (benchmarks/ssr_newton.py
+# --associated, benchmarks/results/ssr_newton_associated.json).
+ASSOC = {"method": "newton", "flow_rule": "associated", "newton_line_search": "energy", "min_cohesion": 50.0}
+CHEAP_CUTS = ("-ssr.nmaxit", "15", "-ssr.dlammin", "0.0625")
+
+
+def test_ssr_newton_associated_infinite_slope_brackets_its_reference(freefem, tmp_path):
+    """The cohesionless slope (reference tan(phi)/tan(beta) = 1.5863, ssr_references.json, +-3 %):
+    with a 50 Pa floor, SRF 1.50 (-5.4 %) converges at the full load with ||R|| <= 1e-6 ||F||
+    and SRF 1.70 (+7.2 %) fails by the load-step floor short of the full load (measured: the
+    search gives 1.6203, 1.6109 with the cheaper cutting, 2026-12-25). The same trial at 1.50 with
+    the material's flow rule (psi = 0) and the residual line search is the strict xfail above."""
+    lo = newton_trial("infinite_slope", 1.50, tmp_path, numerics=ASSOC)
+    hi = newton_trial("infinite_slope", 1.70, tmp_path, CHEAP_CUTS, numerics=ASSOC)
+    assert lo["converged"] == 1 and lo["load_factor"] == 1.0 and lo["residual"] <= 1e-6 * (1 + 1e-9)
+    assert hi["converged"] == 0 and hi["stopped_by"] == 4 and hi["load_factor"] < 1.0
+
+
+def test_ssr_newton_associated_park_wet_brackets_bishop(freefem, tmp_path):
+    """The Park wet state (t = 13886 s, Bishop F 1.6892, tests/data/park_wet_field_t13886.txt.gz):
+    SRF 1.60 (Bishop - 5 %) converges at the full load, 1.78 (Bishop + 5 %) fails by the load-step
+    floor (the search gives 1.7405, +3.0 %, 2026-12-25). Before the energy line search this state
+    took 116 Newton iterations at SRF 1.5; with it 12 (docs/stability.md)."""
+    inp = park_wet_input(tmp_path)
+    rows = []
+    for srf, extra in ((1.60, ()), (1.78, CHEAP_CUTS)):
+        rows.append(st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / f"n{srf}", ASSOC,
+                               extra=["-ssr.srf", str(srf), "-ssr.vtk", "0", *extra])["curve"][0])
+        print(rows[-1])
+    assert rows[0]["converged"] == 1 and rows[0]["load_factor"] == 1.0 and rows[0]["iterations"] <= 30
+    assert rows[1]["converged"] == 0 and rows[1]["stopped_by"] == 4 and rows[1]["load_factor"] < 1.0
+
+
+def test_ssr_newton_associated_outcome_does_not_hang_on_the_iterations_a_step(freefem, tmp_path):
+    """Sharpness on Example 1 (c' = 10 kPa, floor inactive): the two trials that bracket the
+    associated Newton F_S (1.425 converges, 1.42812 fails; the search gives 1.42656 with ntol 1e-6
+    and 1e-8, with 30 or 15 iterations a step, or a load-step floor of 1/16, alike; 1.4234 with
+    both of the last two, 2026-12-25) keep their outcome when a step may take 15 Newton
+    iterations instead of 30. (The initial-stiffness outcome of a trial near the collapse moves
+    with its iteration cap: docs/stability.md.)"""
+    fewer = ("-ssr.nmaxit", "15")
+    out = {}
+    for extra in ((), fewer):
+        for srf in (1.425, 1.42812):
+            out[(srf, extra)] = newton_trial("griffiths_lane_ex1", srf, tmp_path, extra, numerics=ASSOC)["converged"]
+    print(out)
+    assert out[(1.425, ())] == out[(1.425, fewer)] == 1
+    assert out[(1.42812, ())] == out[(1.42812, fewer)] == 0

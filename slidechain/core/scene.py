@@ -451,6 +451,12 @@ def _semantic_errors(scene: dict) -> list[str]:
             errs.append(f"materials.{name}.mechanical.dilation_angle = {mech['dilation_angle']!r}: "
                         f"must be <= friction_angle = {mech['friction_angle']!r}")
 
+    ss = scene.get("stability", {})
+    if ss.get("newton_line_search") == "energy" and ss.get("flow_rule") != "associated":
+        errs.append(f"stability.newton_line_search = 'energy': needs stability.flow_rule = 'associated' "
+                    f"(not {ss.get('flow_rule')!r}): the energy line search minimises a potential that "
+                    "only associated flow has; use 'residual' with the material's flow rule")
+
     # Boundaries: names, side-specific keys, values, full and single coverage.
     bnames: set[str] = set()
     layer_names = {layer["name"] for layer in sec["layers"]}

@@ -172,4 +172,10 @@ def numerics_flags(numerics: Mapping | None) -> list[str]:
     for key, flag in mapping.items():
         if key in n:
             flags += [flag, repr(n[key]) if isinstance(n[key], float) else str(n[key])]
+    if "flow_rule" in n:
+        flags += ["-ssr.assoc", "1" if n["flow_rule"] == "associated" else "0"]
+    if "min_cohesion" in n:
+        flags += ["-ssr.cmin", repr(float(n["min_cohesion"]))]
+    if "newton_line_search" in n:
+        flags += ["-ssr.lsenergy", "1" if n["newton_line_search"] == "energy" else "0"]
     return flags

@@ -195,7 +195,7 @@ def format_fs(summary: Mapping) -> str:
                 f"iterations or the line search finds no descent), bisection to {c['srf_tolerance']:g}; "
                 f"{n.get('iterations', 0)} iterations, {n.get('load_steps', 0)} load steps, "
                 f"{n.get('factorisations', 0)} factorisations over {summary.get('trials', 0)} trials; "
-                f"{c.get('start', 'cold')} start)")
+                f"{c.get('start', 'cold')} start; {c.get('line_search', 'residual')} line search)")
     else:
         body = (f"cap {c['max_iterations']} iterations, "
                 f"max|dU|/max|U| < {c['tolerance']:g}, ||R||/||F|| < {c['residual_tolerance']:g}, "
@@ -207,6 +207,10 @@ def format_fs(summary: Mapping) -> str:
                    if c.get("predict_window", 0) > 0 and not c.get("shadow", 0) else "")
                 + f"; {c.get('start', 'warm')} start)")
     s = head + body
+    if c.get("flow_rule") == "associated":
+        s += "; associated flow (psi = phi)"
+    if c.get("min_cohesion", 0) > 0:
+        s += f"; cohesion floor {c['min_cohesion']:g} Pa"
     if "bishop" in summary:
         s += f"; Bishop F = {summary['bishop']['factor_of_safety']:.4f}"
     return s
