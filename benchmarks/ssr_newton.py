@@ -15,6 +15,9 @@ Writes benchmarks/results/ssr_newton.{json,csv}, with the load average before an
 (benchmarks/results/ssr_newton_nmaxit12.* is the same run with the first default -ssr.nmaxit 12).
 Usage: python benchmarks/ssr_newton.py [--quick]   (--quick: no tolerance variants, no Park)
        python benchmarks/ssr_newton.py --apex   (only the apex study below)
+       python benchmarks/ssr_newton.py --single   (the same with single loading: one Newton solve a trial, failure =
+           its divergence; under the divergence factor, the tolerance, the initial guess, the search order;
+           benchmarks/results/ssr_newton_single.json)
        python benchmarks/ssr_newton.py --associated   (Newton with associated flow, the energy line
            search and a 50 Pa cohesion floor on every case and the Park wet search, under a change of
            the Newton tolerance and of the cutting; benchmarks/results/ssr_newton_associated.json)
@@ -109,14 +112,7 @@ def verification(tmp: Path, quick: bool) -> list[dict]:
 
 
 def park(tmp: Path) -> dict:
-    from slidechain.mesh import slope as mh
-    from slidechain.core import scene as sc
-
-    scene = sc.load_scene(ROOT / "config" / "scenes" / "park.yaml")
-    md = tmp / "park" / "mesh"
-    mh.build(scene, md)
-    field = tmp / "park" / "field.txt"
-    field.write_bytes(gzip.decompress((ROOT / "tests" / "data" / "park_wet_field_t13886.txt.gz").read_bytes()))
+    scene, md, field = park_wet_state(tmp)
     load0 = os.getloadavg()[0]
     t0 = time.perf_counter()
     s = st.analyse(scene, md, tmp / "park" / "is", scene["stability"], field)
@@ -237,6 +233,18 @@ ASSOC_SETTINGS = [("ntol 1e-6", []), ("ntol 1e-8", ["-ssr.ntol", "1e-8"]),
                   ("nmaxit 15, dlammin 1/16", ["-ssr.nmaxit", "15", "-ssr.dlammin", "0.0625"])]
 
 
+def park_wet_state(tmp: Path) -> tuple[dict, Path, Path]:
+    """The Park scene, its mesh folder (tmp/park/mesh) and the stored wet field at t = 13886 s."""
+    from slidechain.mesh import slope as mh
+    from slidechain.core import scene as sc
+    scene = sc.load_scene(ROOT / "config" / "scenes" / "park.yaml")
+    md = tmp / "park" / "mesh"
+    mh.build(scene, md)
+    field = tmp / "park" / "field.txt"
+    field.write_bytes(gzip.decompress((ROOT / "tests" / "data" / "park_wet_field_t13886.txt.gz").read_bytes()))
+    return scene, md, field
+
+
 def associated(tmp: Path) -> list[dict]:
     """Newton with associated flow, the energy line search and a 50 Pa cohesion floor (schema
     stability.flow_rule / newton_line_search / min_cohesion) on every case, under a change of the
@@ -258,13 +266,7 @@ def associated(tmp: Path) -> list[dict]:
                       f"{r['reference']:.4f}, error {r['error']:+.4f}); {r['trials']} trials, {r['iterations']} iterations, "
                       f"{r['factorisations']} factorisations; {r['wall_s']:.1f} s wall, load {load0:.2f}", flush=True)
     # the Park wet state: the scene's search (from Bishop), Newton associated
-    from slidechain.mesh import slope as mh
-    from slidechain.core import scene as sc
-    scene = sc.load_scene(ROOT / "config" / "scenes" / "park.yaml")
-    md = tmp / "park" / "mesh"
-    mh.build(scene, md)
-    field = tmp / "park" / "field.txt"
-    field.write_bytes(gzip.decompress((ROOT / "tests" / "data" / "park_wet_field_t13886.txt.gz").read_bytes()))
+    scene, md, field = park_wet_state(tmp)
     park_bishop = None
     for setting, extra in (ASSOC_SETTINGS[0], ASSOC_SETTINGS[2]):
         load0 = os.getloadavg()[0]
@@ -298,6 +300,69 @@ def associated(tmp: Path) -> list[dict]:
     return rows
 
 
+SINGLE = {**ASSOC, "newton_loading": "single", "newton_divergence_factor": 1000.0, "newton_single_max_iterations": 200}
+# (label, numerics changed, extra flags): the F_S band of single loading over the divergence factor
+# (two decades), the Newton tolerance, the initial guess and (Park) the search order
+SINGLE_SETTINGS = [("factor 1000", {}, []), ("factor 100", {"newton_divergence_factor": 100.0}, []),
+                   ("factor 10000", {"newton_divergence_factor": 10000.0}, []),
+                   ("ntol 1e-8", {}, ["-ssr.ntol", "1e-8"]), ("no initial guess", {}, ["-ssr.guess", "0"])]
+
+
+def single_row(case: str, setting: str, s: dict, ref: float, tol: float, wall: float, load0: float) -> dict:
+    curve = s["curve"]
+    return {"case": case, "method": "newton_single", "setting": setting, "fs": s["factor_of_safety"],
+            "status": s["status"], "srf_converged": s["srf_last_converged"], "srf_failed": s["srf_first_failed"],
+            "reference": ref, "error": s["factor_of_safety"] - ref, "error_relative": s["factor_of_safety"] / ref - 1,
+            "test_tolerance": tol, "within_test_tolerance": abs(s["factor_of_safety"] - ref) <= tol,
+            "trials": s["trials"], "iterations": int(sum(r["iterations"] for r in curve)),
+            "factorisations": s["newton"]["factorisations"], "line_search_steps": s["newton"]["line_search_steps"],
+            "cap_stops": s["newton"]["cap_stops"], "wall_s": wall, "cpu_s": s["cpu_s"],
+            "loadavg_before": load0, "loadavg_after": os.getloadavg()[0],
+            "trials_srf_converged_iterations_s": [(round(r["srf"], 5), int(r["converged"]), int(r["iterations"]),
+                                                   round(float(r["cpu_s"]), 2)) for r in curve]}
+
+
+def single(tmp: Path) -> list[dict]:
+    """Newton with single loading (schema stability.newton_loading: single): every case's search and
+    the Park wet search (from Bishop, and from srf 1.5 in steps of 0.1) under SINGLE_SETTINGS."""
+    rows = []
+    for key in MESH:
+        md, inp = case_input(tmp, key)
+        ref, tol = reference(key)
+        for setting, num, extra in SINGLE_SETTINGS:
+            load0 = os.getloadavg()[0]
+            s = st.run_ssr(md / "mesh.msh", inp, tmp / key / f"single_{len(rows)}",
+                           {**CASE_NUMERICS.get(key, {}), **SINGLE, **num}, extra=["-ssr.vtk", "0", *extra])
+            rows.append(single_row(key, setting, s, ref, tol, s["process_wall_s"], load0))
+            r = rows[-1]
+            print(f"{key} single ({setting}): F_S {r['fs']:.4f} (reference {ref:.4f}, {r['error_relative']:+.1%}); "
+                  f"{r['trials']} trials, {r['iterations']} iterations, {r['cap_stops']} at the cap; "
+                  f"{r['wall_s']:.1f} s wall, load {load0:.2f}", flush=True)
+    scene, md, field = park_wet_state(tmp)
+    bish = None   # Bishop's F, from the first (default) search
+    park = [*SINGLE_SETTINGS, ("search from 1.5, step 0.1", {"srf_start": "srf_initial", "srf_initial": 1.5, "srf_step": 0.1}, [])]
+    for setting, num, extra in park:
+        load0 = os.getloadavg()[0]
+        t0 = time.perf_counter()
+        out = tmp / "park" / f"single_{len(rows)}"
+        if extra:   # analyse() takes no extra flags: the Bishop start by hand, as analyse() does it
+            n, search = st.search_start({**scene["stability"], **SINGLE, **num}, {"factor_of_safety": bish})
+            s = st.run_ssr(md / "mesh.msh", tmp / "park" / "single_park_in" / "ssr.in", out, n,
+                           extra=["-ssr.vtk", "0", *search["extra_flags"], *extra])
+        else:
+            s = st.analyse(scene, md, out, {**scene["stability"], **SINGLE, **num}, field)
+            if setting == "factor 1000":
+                bish = s["bishop"]["factor_of_safety"]
+                (tmp / "park" / "single_park_in").mkdir()
+                (tmp / "park" / "single_park_in" / "ssr.in").write_bytes((out / "ssr.in").read_bytes())
+        rows.append(single_row("park_wet_t13886", setting, s, bish, 0.02 * bish, time.perf_counter() - t0, load0))
+        r = rows[-1]
+        print(f"Park wet single ({setting}): F_S {r['fs']:.4f} (Bishop {bish:.4f}, {r['error_relative']:+.1%}); "
+              f"{r['trials']} trials, {r['iterations']} iterations, {r['cap_stops']} at the cap; {r['wall_s']:.1f} s wall "
+              f"(Bishop included), load {load0:.2f}", flush=True)
+    return rows
+
+
 def bands(rows: list[dict]) -> list[dict]:
     out = []
     for key in MESH:
@@ -306,6 +371,14 @@ def bands(rows: list[dict]) -> list[dict]:
             if len(fs) > 1:
                 out.append({"case": key, "method": method, "fs": fs, "band": max(fs) - min(fs)})
     return out
+
+
+def write_result(name: str, about: str, settings: dict, rows: list[dict], bnd: list[dict]) -> int:
+    dest = ROOT / "benchmarks" / "results" / name
+    dest.write_text(json.dumps({"about": about, "host": platform.node(), "cores": os.cpu_count(), "settings": settings,
+                                "rows": rows, "bands": bnd, "date": time.strftime("%Y-%m-%d %H:%M")}, indent=2) + "\n")
+    print(f"wrote {dest}")
+    return 0
 
 
 def main(argv: list[str]) -> int:
@@ -318,13 +391,20 @@ def main(argv: list[str]) -> int:
             fs = [r["fs"] for r in rows if r["case"] == key and r["min_cohesion_Pa"] == 50.0]
             bnd.append({"case": key, "fs": fs, "band": max(fs) - min(fs)})
             print(f"band {key}: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)})")
-        dest = ROOT / "benchmarks" / "results" / "ssr_newton_associated.json"
-        dest.write_text(json.dumps({"about": "Newton, associated flow, energy line search, 50 Pa cohesion floor "
-                                             "(benchmarks/ssr_newton.py --associated)", "host": platform.node(),
-                                    "cores": os.cpu_count(), "settings": ASSOC, "rows": rows, "bands": bnd,
-                                    "date": time.strftime("%Y-%m-%d %H:%M")}, indent=2) + "\n")
-        print(f"wrote {dest}")
-        return 0
+        return write_result("ssr_newton_associated.json", "Newton, associated flow, energy line search, 50 Pa cohesion "
+                            "floor (benchmarks/ssr_newton.py --associated)", ASSOC, rows, bnd)
+    if "--single" in argv:
+        with tempfile.TemporaryDirectory() as tmpd:
+            rows = single(Path(tmpd))
+        steps = {r["case"]: r["fs"] for r in json.loads((ROOT / "benchmarks" / "results" / "ssr_newton_associated.json")
+                                                        .read_text())["rows"] if r["setting"] == "ntol 1e-6" and r.get("min_cohesion_Pa") == 50.0}
+        bnd = []
+        for key in (*MESH, "park_wet_t13886"):
+            fs = [r["fs"] for r in rows if r["case"] == key]
+            bnd.append({"case": key, "fs": fs, "band": max(fs) - min(fs), "fs_load_steps": steps.get(key)})
+            print(f"band {key}: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)}); load steps {steps.get(key)}")
+        return write_result("ssr_newton_single.json", "Newton, single load step (associated flow, energy line search, "
+                            "50 Pa cohesion floor; benchmarks/ssr_newton.py --single)", SINGLE, rows, bnd)
     if "--apex" in argv:
         with tempfile.TemporaryDirectory() as tmpd:
             rows = apex_study(Path(tmpd))

@@ -104,6 +104,10 @@ BAD = [
     ("energy_line_search_non_associated", [(["stability", "method"], "newton"),
                                            (["stability", "newton_line_search"], "energy")],
      "stability.newton_line_search = 'energy'", "needs stability.flow_rule = 'associated'"),
+    ("single_loading_non_associated", [(["stability", "method"], "newton"), (["stability", "newton_loading"], "single")],
+     "stability.newton_loading = 'single'", "needs stability.method = 'newton', flow_rule = 'associated'"),
+    ("divergence_factor_below_2", [(["stability", "newton_divergence_factor"], 1.5)],
+     "stability.newton_divergence_factor = 1.5", "must be >= 2"),
     # rain along the surface and inflow through a side (issue 12)
     ("rain_factor_on_no_flow", [(["boundaries", 1, "condition"], {"type": "no_flow", "rain_factor": 2.0})],
      "boundaries[1].condition.rain_factor = 2.0", "only rainfall and inflow take a rain_factor"),

@@ -83,6 +83,12 @@ def test_numerics_flags_from_schema_keys():
         "-ssr.assoc", "1", "-ssr.cmin", "50.0", "-ssr.lsenergy", "1"]
     assert si.numerics_flags({"flow_rule": "material", "min_cohesion": 0.0, "newton_line_search": "residual"}) == [
         "-ssr.assoc", "0", "-ssr.cmin", "0.0", "-ssr.lsenergy", "0"]
+    # the divergence factor and the safety cap reach FreeFEM with single loading only
+    assert si.numerics_flags({"newton_loading": "steps", "newton_divergence_factor": 1000.0,
+                              "newton_single_max_iterations": 200}) == []
+    assert si.numerics_flags({"newton_loading": "single", "newton_divergence_factor": 100.0,
+                              "newton_single_max_iterations": 150}) == [
+        "-ssr.single", "1", "-ssr.ndivu", "100.0", "-ssr.nmaxit1", "150"]
 
 
 def test_bishop_griffiths_lane_example1():
@@ -331,9 +337,9 @@ def test_wet_field_from_infiltration(tmp_path):
     assert np.allclose(data[:, 3], chi * 9810.0 * psi)
 
 
-def park_wet_input(tmp: Path) -> Path:
-    """The Park scene's mesh (tmp/mesh) and the SSR input of its wet state at t = 13886 s (the
-    stored field of tests/data/park_wet_field_t13886.txt.gz, described below)."""
+def park_wet_state(tmp: Path) -> tuple[dict, Path]:
+    """The Park scene, its mesh (tmp/mesh) and the stored field of its wet state at t = 13886 s
+    (tests/data/park_wet_field_t13886.txt.gz, described below) in tmp/field.txt."""
     import gzip
     from slidechain.mesh import slope as mh
     from slidechain.core import scene as sc
@@ -341,6 +347,13 @@ def park_wet_input(tmp: Path) -> Path:
     mh.build(scene, tmp / "mesh")
     field = tmp / "field.txt"
     field.write_bytes(gzip.decompress((DATA.parent / "park_wet_field_t13886.txt.gz").read_bytes()))
+    return scene, field
+
+
+def park_wet_input(tmp: Path) -> Path:
+    """The Park scene's mesh (tmp/mesh) and the SSR input of its wet state at t = 13886 s."""
+    from slidechain.mesh import slope as mh
+    scene, field = park_wet_state(tmp)
     return si.write_input(tmp / "ssr.in", scene, mh.tag_table(scene), str(field))
 
 
@@ -493,3 +506,77 @@ def test_ssr_newton_associated_outcome_does_not_hang_on_the_iterations_a_step(fr
     print(out)
     assert out[(1.425, ())] == out[(1.425, fewer)] == 1
     assert out[(1.42812, ())] == out[(1.42812, fewer)] == 0
+
+
+# Single loading (stability.newton_loading: single; docs/stability.md, "Newton, single load step"):
+# with associated flow a trial is one Newton solve at the full load from the unloaded state, the
+# convex minimisation of limit analysis, and it fails when that solve runs away (max|u| beyond
+# newton_divergence_factor times the elastic one). Checked against the load-stepped trials (an
+# independent path to the same limit load), under a change of the divergence factor over two
+# decades, and for two search orders (each solve starts from the last converged displacement).
+SINGLE = {**ASSOC, "newton_loading": "single", "newton_divergence_factor": 1000.0, "newton_single_max_iterations": 200}
+
+
+def single_failures_are_divergence(s: dict) -> None:
+    """Every failed trial of a single-loading search stopped by the divergence test (stopped_by 5),
+    none at the safety cap, every converged one at the full load within the Newton tolerance."""
+    assert s["criterion"]["loading"] == "single" and s["newton"]["cap_stops"] == 0
+    assert "single load step" in st.format_fs(s)
+    for r in s["curve"]:
+        if r["converged"]:
+            assert r["load_factor"] == 1.0 and r["residual"] <= 1e-6 * (1 + 1e-9) and r["load_steps"] == 1
+        else:
+            assert r["stopped_by"] == 5 and r["load_cuts"] == 0
+
+
+def test_ssr_newton_single_loading_example1_matches_the_load_steps(freefem, tmp_path):
+    """Example 1: the single-loading search's bracketing trials keep their outcome when the load
+    is applied in steps with cutting (the trial at its last converged SRF converges in steps too,
+    the one at its first failed SRF fails by the load-step floor); the F_S does not move with the
+    divergence factor (100 / 1000 / 10000: 1.42656 each, and with load steps 1.42656, 2026-12-25;
+    with 10000 the trial just above the collapse runs to the safety cap instead);
+    a second search order (from 1.378, steps 0.04 doubling) brackets the same F_S within the
+    bisection tolerance (path independence of the initial guess)."""
+    s = ssr_case("griffiths_lane_ex1", tmp_path / "a", SINGLE)
+    print(st.format_fs(s))
+    single_failures_are_divergence(s)
+    lo, hi = s["srf_last_converged"], s["srf_first_failed"]
+    assert hi - lo <= 0.005 + 1e-12
+    assert newton_trial("griffiths_lane_ex1", lo, tmp_path / "steps", numerics=ASSOC)["converged"] == 1
+    r = newton_trial("griffiths_lane_ex1", hi, tmp_path / "steps", CHEAP_CUTS, numerics=ASSOC)
+    assert r["converged"] == 0 and r["stopped_by"] == 4
+    for factor in (100.0, 10000.0):
+        t = ssr_case("griffiths_lane_ex1", tmp_path / f"d{factor:g}", {**SINGLE, "newton_divergence_factor": factor})
+        print(factor, [(r["srf"], r["converged"], r["iterations"], r["stopped_by"]) for r in t["curve"]])
+        if factor == 100.0:
+            single_failures_are_divergence(t)
+        # with 10000 the run-away just above the collapse is slow: the trial at 1.42812 reaches the
+        # 200-iteration safety cap (stopped_by 6, counted) and fails all the same
+        assert (t["srf_last_converged"], t["srf_first_failed"]) == (lo, hi)
+    u = ssr_case("griffiths_lane_ex1", tmp_path / "order", {**SINGLE, "srf_initial": 1.378, "srf_step": 0.04})
+    single_failures_are_divergence(u)
+    assert abs(u["factor_of_safety"] - s["factor_of_safety"]) <= 0.005
+
+
+def test_ssr_newton_single_loading_infinite_slope_within_reference(freefem, tmp_path):
+    """The cohesionless slope (tan(phi)/tan(beta) = 1.5863, +-3 %, ssr_references.json) with a
+    50 Pa cohesion floor: the single-loading search lands within the reference's tolerance
+    (measured 1.6203, +2.1 %, the same as with load steps, 2026-12-25); every failure a divergence."""
+    case = REF["infinite_slope"]
+    s = ssr_case("infinite_slope", tmp_path, {"srf_initial": 1.4, "srf_step": 0.1, **SINGLE})
+    print(st.format_fs(s))
+    single_failures_are_divergence(s)
+    assert abs(s["factor_of_safety"] / case["fs_reference"] - 1) <= case["tolerance_relative"]
+
+
+def test_ssr_newton_single_loading_park_wet_against_bishop(freefem, tmp_path):
+    """The Park wet state (t = 13886 s, tests/data/park_wet_field_t13886.txt.gz): the search from
+    Bishop's F (1.6892) with single loading lands within 5 % of Bishop (measured 1.7405, +3.0 %,
+    the same as with load steps, which took 468 s against 19 s, 2026-12-25), every failure a
+    divergence."""
+    scene, field = park_wet_state(tmp_path)
+    s = st.analyse(scene, tmp_path / "mesh", tmp_path / "ssr", {**scene["stability"], **SINGLE}, field)
+    print(st.format_fs(s))
+    single_failures_are_divergence(s)
+    assert abs(s["factor_of_safety"] / s["bishop"]["factor_of_safety"] - 1) <= 0.05
+    assert s["search"]["start"] == "bishop"

@@ -456,6 +456,12 @@ def _semantic_errors(scene: dict) -> list[str]:
         errs.append(f"stability.newton_line_search = 'energy': needs stability.flow_rule = 'associated' "
                     f"(not {ss.get('flow_rule')!r}): the energy line search minimises a potential that "
                     "only associated flow has; use 'residual' with the material's flow rule")
+    if ss.get("newton_loading") == "single" and (ss.get("method") != "newton" or ss.get("flow_rule") != "associated"
+                                                 or ss.get("newton_line_search") != "energy"):
+        errs.append(f"stability.newton_loading = 'single': needs stability.method = 'newton', flow_rule = 'associated' "
+                    f"and newton_line_search = 'energy' (not {ss.get('method')!r}, {ss.get('flow_rule')!r}, "
+                    f"{ss.get('newton_line_search')!r}): one solve at the full load decides a trial only where it is the "
+                    "convex minimisation of limit analysis; use 'steps' otherwise")
 
     # Boundaries: names, side-specific keys, values, full and single coverage.
     bnames: set[str] = set()

@@ -178,4 +178,7 @@ def numerics_flags(numerics: Mapping | None) -> list[str]:
         flags += ["-ssr.cmin", repr(float(n["min_cohesion"]))]
     if "newton_line_search" in n:
         flags += ["-ssr.lsenergy", "1" if n["newton_line_search"] == "energy" else "0"]
+    if n.get("newton_loading") == "single":   # the divergence factor and the safety cap belong to single loading only
+        flags += ["-ssr.single", "1", "-ssr.ndivu", repr(float(n.get("newton_divergence_factor", 1000.0))),
+                  "-ssr.nmaxit1", str(int(n.get("newton_single_max_iterations", 200)))]
     return flags

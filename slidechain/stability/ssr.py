@@ -188,7 +188,18 @@ def format_fs(summary: Mapping) -> str:
     c = summary["criterion"]
     head = (f"SSR F_S = {summary['factor_of_safety']:.4f} (converged {summary['srf_last_converged']:.4f}, "
             f"failed {summary['srf_first_failed']:.4f}; ")
-    if c.get("method") == "newton":
+    if c.get("method") == "newton" and c.get("loading") == "single":
+        n = summary.get("newton", {})
+        cap = n.get("cap_stops", 0)
+        body = (f"newton, single load step: each trial one solve at the full load from the unloaded state; "
+                f"failure = its divergence (max|u| > {c['divergence_factor']:g} x max(its start, the elastic "
+                f"max|u|)) before ||R|| <= {c['newton_tolerance']:g} ||F||, bisection to {c['srf_tolerance']:g}; "
+                f"{n.get('iterations', 0)} iterations, {n.get('factorisations', 0)} factorisations over "
+                f"{summary.get('trials', 0)} trials; "
+                + (f"WARNING: {cap} trial(s) stopped at the safety cap of {c['single_max_iterations']} iterations, "
+                   "where the F_S hangs on the cap; " if cap else "no trial at the safety cap; ")
+                + f"initial guess {c.get('initial_guess', 'zero').replace('_', ' ')}; energy line search)")
+    elif c.get("method") == "newton":
         n = summary.get("newton", {})
         body = (f"newton: failure = load step cut below {c['load_step_min']:g} (a step is cut when "
                 f"||R|| <= {c['newton_tolerance']:g} ||lambda F|| is not reached in {c['newton_max_iterations']} "
