@@ -43,6 +43,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
@@ -302,10 +304,13 @@ def associated(tmp: Path) -> list[dict]:
 
 SINGLE = {**ASSOC, "newton_loading": "single", "newton_divergence_factor": 1000.0, "newton_single_max_iterations": 200}
 # (label, numerics changed, extra flags): the F_S band of single loading over the divergence factor
-# (two decades), the Newton tolerance, the initial guess and (Park) the search order
+# (two decades), the Newton tolerance, the initial guess, the tangent's assembly and solver (the
+# compiled SSRTangent against FreeFEM's varf + UMFPACK: same iterations, the time per iteration) and
+# (Park) the search order
 SINGLE_SETTINGS = [("factor 1000", {}, []), ("factor 100", {"newton_divergence_factor": 100.0}, []),
                    ("factor 10000", {"newton_divergence_factor": 10000.0}, []),
-                   ("ntol 1e-8", {}, ["-ssr.ntol", "1e-8"]), ("no initial guess", {}, ["-ssr.guess", "0"])]
+                   ("ntol 1e-8", {}, ["-ssr.ntol", "1e-8"]), ("no initial guess", {}, ["-ssr.guess", "0"]),
+                   ("FreeFEM tangent (varf, UMFPACK LU)", {}, ["-ssr.tsolver", "UMFPACKNR"])]
 
 
 def single_row(case: str, setting: str, s: dict, ref: float, tol: float, wall: float, load0: float) -> dict:
@@ -339,8 +344,14 @@ def single(tmp: Path) -> list[dict]:
                   f"{r['trials']} trials, {r['iterations']} iterations, {r['cap_stops']} at the cap; "
                   f"{r['wall_s']:.1f} s wall, load {load0:.2f}", flush=True)
     scene, md, field = park_wet_state(tmp)
-    bish = None   # Bishop's F, from the first (default) search
-    park = [*SINGLE_SETTINGS, ("search from 1.5, step 0.1", {"srf_start": "srf_initial", "srf_initial": 1.5, "srf_step": 0.1}, [])]
+    bish = None   # Bishop's F with the cohesion floor, from the first (default) search
+    data = np.loadtxt(field, skiprows=1)
+    bish0 = st.bishop_for_scene(scene, data[:, :2], data[:, 2], data[:, 3])["factor_of_safety"]   # without the floor
+    fine = {"srf_tolerance": 0.001}   # the band below the default bisection tolerance (0.005)
+    park = [*SINGLE_SETTINGS, ("search from 1.5, step 0.1", {"srf_start": "srf_initial", "srf_initial": 1.5, "srf_step": 0.1}, []),
+            ("srftol 0.001", fine, []), ("srftol 0.001, ntol 1e-8", fine, ["-ssr.ntol", "1e-8"]),
+            ("srftol 0.001, FreeFEM tangent (varf, UMFPACK LU)", fine, ["-ssr.tsolver", "UMFPACKNR"]),
+            ("srftol 0.001, search from 1.5, step 0.1", {**fine, "srf_start": "srf_initial", "srf_initial": 1.5, "srf_step": 0.1}, [])]
     for setting, num, extra in park:
         load0 = os.getloadavg()[0]
         t0 = time.perf_counter()
@@ -355,7 +366,8 @@ def single(tmp: Path) -> list[dict]:
                 bish = s["bishop"]["factor_of_safety"]
                 (tmp / "park" / "single_park_in").mkdir()
                 (tmp / "park" / "single_park_in" / "ssr.in").write_bytes((out / "ssr.in").read_bytes())
-        rows.append(single_row("park_wet_t13886", setting, s, bish, 0.02 * bish, time.perf_counter() - t0, load0))
+        rows.append({**single_row("park_wet_t13886", setting, s, bish, 0.02 * bish, time.perf_counter() - t0, load0),
+                     "reference_is": "Bishop with the same 50 Pa cohesion floor", "bishop_without_floor": bish0})
         r = rows[-1]
         print(f"Park wet single ({setting}): F_S {r['fs']:.4f} (Bishop {bish:.4f}, {r['error_relative']:+.1%}); "
               f"{r['trials']} trials, {r['iterations']} iterations, {r['cap_stops']} at the cap; {r['wall_s']:.1f} s wall "
@@ -400,8 +412,12 @@ def main(argv: list[str]) -> int:
                                                         .read_text())["rows"] if r["setting"] == "ntol 1e-6" and r.get("min_cohesion_Pa") == 50.0}
         bnd = []
         for key in (*MESH, "park_wet_t13886"):
-            fs = [r["fs"] for r in rows if r["case"] == key]
+            fs = [r["fs"] for r in rows if r["case"] == key and "srftol" not in r["setting"]]
             bnd.append({"case": key, "fs": fs, "band": max(fs) - min(fs), "fs_load_steps": steps.get(key)})
+            fine = [r["fs"] for r in rows if r["case"] == key and "srftol 0.001" in r["setting"]]
+            if fine:
+                bnd.append({"case": key, "srf_tolerance": 0.001, "fs": fine, "band": max(fine) - min(fine)})
+                print(f"band {key}, srftol 0.001: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fine)})")
             print(f"band {key}: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)}); load steps {steps.get(key)}")
         return write_result("ssr_newton_single.json", "Newton, single load step (associated flow, energy line search, "
                             "50 Pa cohesion floor; benchmarks/ssr_newton.py --single)", SINGLE, rows, bnd)

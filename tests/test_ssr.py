@@ -571,12 +571,53 @@ def test_ssr_newton_single_loading_infinite_slope_within_reference(freefem, tmp_
 
 def test_ssr_newton_single_loading_park_wet_against_bishop(freefem, tmp_path):
     """The Park wet state (t = 13886 s, tests/data/park_wet_field_t13886.txt.gz): the search from
-    Bishop's F (1.6892) with single loading lands within 5 % of Bishop (measured 1.7405, +3.0 %,
-    the same as with load steps, which took 468 s against 19 s, 2026-12-25), every failure a
-    divergence."""
+    Bishop's F with single loading lands within the issue's 2 % of Bishop with the same 50 Pa
+    cohesion floor (measured 1.7405 against 1.7308, +0.6 %; 1.6892 without the floor; the same F_S
+    as with load steps, which took 468 s, 2026-12-25), every failure a divergence."""
     scene, field = park_wet_state(tmp_path)
     s = st.analyse(scene, tmp_path / "mesh", tmp_path / "ssr", {**scene["stability"], **SINGLE}, field)
     print(st.format_fs(s))
     single_failures_are_divergence(s)
-    assert abs(s["factor_of_safety"] / s["bishop"]["factor_of_safety"] - 1) <= 0.05
+    assert "(same cohesion floor)" in st.format_fs(s)
+    assert abs(s["factor_of_safety"] / s["bishop"]["factor_of_safety"] - 1) <= 0.02
     assert s["search"]["start"] == "bishop"
+
+
+def test_bishop_takes_the_ssr_cohesion_floor():
+    """Bishop with min_cohesion = the same scene with that cohesion written into its materials (the
+    cross-check uses the strengths the SSR uses), and a floor of 0 changes nothing."""
+    import copy
+    from slidechain.core import scene as sc
+    scene = sc.load_scene(Path(__file__).parent.parent / "config" / "scenes" / "park.yaml")
+    written = copy.deepcopy(scene)
+    for m in written["materials"].values():
+        m["mechanical"]["cohesion"] = max(m["mechanical"]["cohesion"], 50.0)
+    a = st.bishop_for_scene(scene, min_cohesion=50.0)
+    b = st.bishop_for_scene(written)
+    assert a["factor_of_safety"] == b["factor_of_safety"] and a["x_entry"] == b["x_entry"]
+    assert st.bishop_for_scene(scene, min_cohesion=0.0)["factor_of_safety"] == st.bishop_for_scene(scene)["factor_of_safety"]
+    assert scene["materials"]["sand"]["mechanical"]["cohesion"] == 0.0   # the scene itself untouched
+
+
+def test_ssr_compiled_tangent_equals_the_freefem_one(freefem, tmp_path):
+    """The compiled tangent (freefem/plugins/SSRTangent.cpp: assembly from the quadrature operators,
+    CHOLMOD LDL') gives the Newton step of the FreeFEM-assembled tangent solved by UMFPACK LU
+    (independent assembly and factorisation) to 1e-8 of max|dU| at every iteration of a plastic
+    trial: two direct solves of one matrix agree to about its condition number times 1e-16, large
+    next to the collapse (measured here, SRF 1.42 against F_S 1.4266: up to 1.3e-10 over 17
+    iterations; 1.2e-13 - 3.9e-13 on the Park wet state at SRF 1.7, 2026-12-25; -ssr.verbose 2 prints
+    the difference), and the same trial converges in the same iterations either way."""
+    lines = []
+    case = REF["griffiths_lane_ex1"]
+    st.build_section_mesh(case["scene"], tmp_path / "mesh", *MESH["griffiths_lane_ex1"])
+    inp = si.write_input(tmp_path / "ssr.in", case["scene"], json.loads((tmp_path / "mesh" / "tags.json").read_text()))
+    a = st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / "c", SINGLE,
+                   extra=["-ssr.srf", "1.42", "-ssr.vtk", "0", "-ssr.verbose", "2"], on_line=lines.append)
+    diffs = [float(l.split()[-1]) for l in lines if "compiled tangent:" in l]
+    print(len(diffs), max(diffs))
+    assert a["criterion"]["tangent_solver"] == "SSRTangent" and len(diffs) >= 5 and max(diffs) <= 1e-8
+    b = st.run_ssr(tmp_path / "mesh" / "mesh.msh", inp, tmp_path / "f", SINGLE,
+                   extra=["-ssr.srf", "1.42", "-ssr.vtk", "0", "-ssr.tsolver", "UMFPACKNR"])
+    assert b["criterion"]["tangent_solver"] == "UMFPACKNR"
+    assert a["curve"][0]["converged"] == b["curve"][0]["converged"] == 1
+    assert a["curve"][0]["iterations"] == b["curve"][0]["iterations"]

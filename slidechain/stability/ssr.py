@@ -117,10 +117,19 @@ def build_section_mesh(scene: Mapping, outdir: Path, size: float,
 
 def bishop_for_scene(scene: Mapping, field_xy: np.ndarray | None = None,
                      gamma: np.ndarray | None = None, p_star: np.ndarray | None = None,
-                     **search_kw) -> dict:
-    """Bishop simplified F and critical circle for the scene (optionally a wet field)."""
+                     min_cohesion: float = 0.0, **search_kw) -> dict:
+    """Bishop simplified F and critical circle for the scene (optionally a wet field).
+
+    ``min_cohesion`` (Pa, the SSR's ``stability.min_cohesion``): c' = max(c', min_cohesion) here
+    too, so that the cross-check has the strengths the SSR has (on Park's lab slope the 50 Pa floor
+    alone raises the dry Bishop F from 1.063 to 1.205: docs/stability.md, "Newton, single load step")."""
     from slidechain.stability import bishop as bp
 
+    if min_cohesion > 0:
+        scene = copy.deepcopy(dict(scene))
+        for m in scene["materials"].values():
+            if m.get("mechanical"):
+                m["mechanical"]["cohesion"] = max(float(m["mechanical"]["cohesion"]), float(min_cohesion))
     sec = bp.section_from_scene(scene, g=si.G)
     g_f = bp.field_from_vertices(field_xy, gamma) if gamma is not None else None
     p_f = bp.field_from_vertices(field_xy, p_star) if p_star is not None else None
@@ -169,7 +178,7 @@ def analyse(scene: Mapping, mesh_dir: Path, outdir: Path, numerics: Mapping | No
         if field is not None:
             data = np.loadtxt(field, skiprows=1)
             xy, gam, pst = data[:, :2], data[:, 2], data[:, 3]
-        bish = bishop_for_scene(scene, xy, gam, pst)
+        bish = bishop_for_scene(scene, xy, gam, pst, min_cohesion=float((numerics or {}).get("min_cohesion", 0.0)))
     numerics, search = search_start(numerics, bish)
     summary = run_ssr(mesh_dir / "mesh.msh", inp, outdir, numerics, extra=search.pop("extra_flags"), log=log,
                       on_line=on_line)
@@ -223,5 +232,6 @@ def format_fs(summary: Mapping) -> str:
     if c.get("min_cohesion", 0) > 0:
         s += f"; cohesion floor {c['min_cohesion']:g} Pa"
     if "bishop" in summary:
-        s += f"; Bishop F = {summary['bishop']['factor_of_safety']:.4f}"
+        floor = " (same cohesion floor)" if c.get("min_cohesion", 0) > 0 else ""
+        s += f"; Bishop F{floor} = {summary['bishop']['factor_of_safety']:.4f}"
     return s
