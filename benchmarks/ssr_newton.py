@@ -18,6 +18,8 @@ Usage: python benchmarks/ssr_newton.py [--quick]   (--quick: no tolerance varian
        python benchmarks/ssr_newton.py --single   (the same with single loading: one Newton solve a trial, failure =
            its divergence; under the divergence factor, the tolerance, the initial guess, the search order;
            benchmarks/results/ssr_newton_single.json)
+       python benchmarks/ssr_newton.py --single-mesh   (single loading on finer meshes of the three cases;
+           benchmarks/results/ssr_newton_single_mesh.json)
        python benchmarks/ssr_newton.py --associated   (Newton with associated flow, the energy line
            search and a 50 Pa cohesion floor on every case and the Park wet search, under a change of
            the Newton tolerance and of the cutting; benchmarks/results/ssr_newton_associated.json)
@@ -375,6 +377,32 @@ def single(tmp: Path) -> list[dict]:
     return rows
 
 
+# mesh sizes (m) of the refinement study of single loading; the surface size scales with the size
+SINGLE_MESHES = {"griffiths_lane_ex1": (1.0, 0.5, 0.25), "griffiths_lane_ex2": (1.0, 0.5), "infinite_slope": (1.5, 0.75)}
+
+
+def single_mesh(tmp: Path) -> list[dict]:
+    """Single loading on the verification cases under mesh refinement: how much of the error
+    against the reference is the mesh (associated flow on the 1 m test mesh of Ex. 1: +0.047)."""
+    rows = []
+    for key, sizes in SINGLE_MESHES.items():
+        ref, tol = reference(key)
+        size0, surface0 = MESH[key]
+        for h in sizes:
+            md = tmp / key / f"mesh_{h:g}"
+            info = st.build_section_mesh(REF[key]["scene"], md, h, surface0 * h / size0 if surface0 else None)
+            inp = si.write_input(tmp / key / f"ssr_{h:g}.in", REF[key]["scene"], info["tags"])
+            load0 = os.getloadavg()[0]
+            s = st.run_ssr(md / "mesh.msh", inp, tmp / key / f"single_{h:g}", {**CASE_NUMERICS.get(key, {}), **SINGLE},
+                           extra=["-ssr.vtk", "0"])
+            rows.append({**single_row(key, f"mesh {h:g} m", s, ref, tol, s["process_wall_s"], load0),
+                         "mesh_size_m": h, "mesh": s["mesh"]})
+            r = rows[-1]
+            print(f"{key} single, mesh {h:g} m ({s['mesh']['vertices']} vertices): F_S {r['fs']:.4f} (reference {ref:.4f}, "
+                  f"{r['error']:+.4f}, test tolerance {tol:.3f}); {r['iterations']} iterations; {r['wall_s']:.1f} s", flush=True)
+    return rows
+
+
 def bands(rows: list[dict]) -> list[dict]:
     out = []
     for key in MESH:
@@ -405,6 +433,11 @@ def main(argv: list[str]) -> int:
             print(f"band {key}: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)})")
         return write_result("ssr_newton_associated.json", "Newton, associated flow, energy line search, 50 Pa cohesion "
                             "floor (benchmarks/ssr_newton.py --associated)", ASSOC, rows, bnd)
+    if "--single-mesh" in argv:
+        with tempfile.TemporaryDirectory() as tmpd:
+            rows = single_mesh(Path(tmpd))
+        return write_result("ssr_newton_single_mesh.json", "Newton, single load step, under mesh refinement "
+                            "(benchmarks/ssr_newton.py --single-mesh)", SINGLE, rows, [])
     if "--single" in argv:
         with tempfile.TemporaryDirectory() as tmpd:
             rows = single(Path(tmpd))
