@@ -621,3 +621,15 @@ def test_ssr_compiled_tangent_equals_the_freefem_one(freefem, tmp_path):
     assert b["criterion"]["tangent_solver"] == "UMFPACKNR"
     assert a["curve"][0]["converged"] == b["curve"][0]["converged"] == 1
     assert a["curve"][0]["iterations"] == b["curve"][0]["iterations"]
+
+
+def test_ssr_newton_single_loading_reports_its_safety_cap(freefem, tmp_path):
+    """A trial that reaches newton_single_max_iterations is not converged and is reported: curve.csv
+    stopped_by 6, summary.json newton.cap_stops, and a WARNING in the printed F_S (with a cap of 10 the
+    Ex. 1 trials next to the collapse, which need 16-25 iterations, stop there)."""
+    s = ssr_case("griffiths_lane_ex1", tmp_path, {**SINGLE, "newton_single_max_iterations": 10})
+    line = st.format_fs(s)
+    print(line)
+    capped = [r for r in s["curve"] if r["stopped_by"] == 6]
+    assert capped and all(r["converged"] == 0 and r["iterations"] == 10 for r in capped)
+    assert s["newton"]["cap_stops"] == len(capped) and "WARNING" in line and "safety cap of 10" in line
