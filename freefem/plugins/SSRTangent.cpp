@@ -39,8 +39,8 @@ struct Tangent {
   long nw = 0, nq = 0, n = 0;
   std::vector<int> qdof;        // nq x 6: the P2 dofs of each quadrature point's triangle (-1: none)
   std::vector<double> gx, gy;   // nq x 6: w_q d(phi)/dx, w_q d(phi)/dy
-  std::vector<long> slot;       // nq x 12 x 12: position of (row, column) in the upper triangle, -1 below it
-  std::vector<long> diag;       // n: position of the diagonal entry
+  std::vector<int> slot;        // nq x 12 x 12: position of (row, column) in the upper triangle, -1 below it
+  std::vector<int> diag;        // n: position of the diagonal entry
   std::vector<char> fixed;      // n
   cholmod_common cm;
   bool started = false;
@@ -111,6 +111,7 @@ long tangent_init(KN<long> *const &bxi, KN<long> *const &bxj, KN<double> *const 
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   const long nnz = long(pairs.size());
+  if (nnz > 2147483647L) ExecError("ssrTangentInit: more than 2^31 entries");
   cholmod_start(&tg.cm);
   tg.started = true;
   tg.cm.print = 0;
@@ -128,11 +129,11 @@ long tangent_init(KN<long> *const &bxi, KN<long> *const &bxj, KN<double> *const 
   }
   for (long c = 0; c < tg.n; ++c) Kp[c + 1] += Kp[c];
   std::fill(static_cast<double *>(tg.K->x), static_cast<double *>(tg.K->x) + nnz, 0.);
-  auto find = [&](long r, long c) -> long {
+  auto find = [&](long r, long c) -> int {
     const int *b = Ki + Kp[c], *e = Ki + Kp[c + 1];
     const int *f = std::lower_bound(b, e, int(r));
     if (f == e || *f != r) ExecError("ssrTangentInit: pattern lookup failed");
-    return long(f - Ki);
+    return int(f - Ki);
   };
   tg.slot.assign(144 * nq, -1);
   for (long q = 0; q < nq; ++q)
@@ -169,10 +170,10 @@ long tangent_solve(KN<double> *const &Cq, KN<double> *const &wq, KN<double> *con
     }
     for (int f = 0; f < 12; ++f)
       for (int m = 0; m < 3; ++m) cb[f][m] = (C[m][0] * bm[f][0] + C[m][1] * bm[f][1] + C[m][2] * bm[f][2]) * iw;
-    const long *sl = &tg.slot[144 * q];
+    const int *sl = &tg.slot[144 * q];
     for (int e = 0; e < 12; ++e)
       for (int f = 0; f < 12; ++f) {
-        const long s = sl[12 * e + f];
+        const int s = sl[12 * e + f];
         if (s >= 0) Kx[s] += bm[e][0] * cb[f][0] + bm[e][1] * cb[f][1] + bm[e][2] * cb[f][2];
       }
   }
