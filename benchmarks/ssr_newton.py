@@ -413,6 +413,13 @@ def bands(rows: list[dict]) -> list[dict]:
     return out
 
 
+def band_of(key: str, fs: list[float], **extra) -> dict:
+    """The F_S band (max - min) of one case over a set of settings, printed."""
+    b = {"case": key, "fs": fs, "band": max(fs) - min(fs), **extra}
+    print(f"band {key}{''.join(f', {k} {v}' for k, v in extra.items())}: {b['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)})")
+    return b
+
+
 def write_result(name: str, about: str, settings: dict, rows: list[dict], bnd: list[dict]) -> int:
     dest = ROOT / "benchmarks" / "results" / name
     dest.write_text(json.dumps({"about": about, "host": platform.node(), "cores": os.cpu_count(), "settings": settings,
@@ -426,11 +433,8 @@ def main(argv: list[str]) -> int:
     if "--associated" in argv:
         with tempfile.TemporaryDirectory() as tmpd:
             rows = associated(Path(tmpd))
-        bnd = []
-        for key in (*MESH, "park_wet_t13886"):
-            fs = [r["fs"] for r in rows if r["case"] == key and r["min_cohesion_Pa"] == 50.0]
-            bnd.append({"case": key, "fs": fs, "band": max(fs) - min(fs)})
-            print(f"band {key}: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)})")
+        bnd = [band_of(key, [r["fs"] for r in rows if r["case"] == key and r["min_cohesion_Pa"] == 50.0])
+               for key in (*MESH, "park_wet_t13886")]
         return write_result("ssr_newton_associated.json", "Newton, associated flow, energy line search, 50 Pa cohesion "
                             "floor (benchmarks/ssr_newton.py --associated)", ASSOC, rows, bnd)
     if "--single-mesh" in argv:
@@ -445,13 +449,11 @@ def main(argv: list[str]) -> int:
                                                         .read_text())["rows"] if r["setting"] == "ntol 1e-6" and r.get("min_cohesion_Pa") == 50.0}
         bnd = []
         for key in (*MESH, "park_wet_t13886"):
-            fs = [r["fs"] for r in rows if r["case"] == key and "srftol" not in r["setting"]]
-            bnd.append({"case": key, "fs": fs, "band": max(fs) - min(fs), "fs_load_steps": steps.get(key)})
+            bnd.append(band_of(key, [r["fs"] for r in rows if r["case"] == key and "srftol" not in r["setting"]],
+                               fs_load_steps=steps.get(key)))
             fine = [r["fs"] for r in rows if r["case"] == key and "srftol 0.001" in r["setting"]]
             if fine:
-                bnd.append({"case": key, "srf_tolerance": 0.001, "fs": fine, "band": max(fine) - min(fine)})
-                print(f"band {key}, srftol 0.001: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fine)})")
-            print(f"band {key}: {bnd[-1]['band']:.4f} ({', '.join(f'{f:.4f}' for f in fs)}); load steps {steps.get(key)}")
+                bnd.append(band_of(key, fine, srf_tolerance=0.001))
         return write_result("ssr_newton_single.json", "Newton, single load step (associated flow, energy line search, "
                             "50 Pa cohesion floor; benchmarks/ssr_newton.py --single)", SINGLE, rows, bnd)
     if "--apex" in argv:

@@ -572,8 +572,8 @@ def test_ssr_newton_single_loading_infinite_slope_within_reference(freefem, tmp_
 def test_ssr_newton_single_loading_park_wet_against_bishop(freefem, tmp_path):
     """The Park wet state (t = 13886 s, tests/data/park_wet_field_t13886.txt.gz): the search from
     Bishop's F with single loading lands within the issue's 2 % of Bishop with the same 50 Pa
-    cohesion floor (measured 1.7405 against 1.7308, +0.6 %; 1.6892 without the floor; the same F_S
-    as with load steps, which took 468 s, 2026-12-25), every failure a divergence."""
+    cohesion floor (measured 1.7421 against 1.7308, +0.65 %; Bishop 1.6892 without the floor; the
+    load-stepped search from that Bishop F gave 1.7405 in 468 s, 2026-12-25), every failure a divergence."""
     scene, field = park_wet_state(tmp_path)
     s = st.analyse(scene, tmp_path / "mesh", tmp_path / "ssr", {**scene["stability"], **SINGLE}, field)
     print(st.format_fs(s))
