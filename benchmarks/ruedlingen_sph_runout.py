@@ -7,8 +7,11 @@ to END_TIME, in a temporary folder (results/ stays as it is), and records per rh
 runout of the front beyond which 1 % of the mass lies (what the chain reports) and of the
 farthest particle, the spread of the deposit as
 percentiles of the particles' x, the thickest deposit,
-particles lost, the wall-guard corrections, and the lowest rho / rho0 with the density floor's
-hits (transition.DENSITY_FLOOR). Writes benchmarks/results/ruedlingen_sph_runout.json.
+particles lost, the wall-guard corrections, the lowest rho / rho0 with the density floor's
+hits (transition.DENSITY_FLOOR), and what was still moving at the stop (deposit_state: the share
+of the particles faster than 0.1 m/s, the front's speed over the last 0.5 s, the front of the
+deposit at rest, and the front of the largest set of particles linked within the kernel support).
+Writes benchmarks/results/ruedlingen_sph_runout.json.
 
 Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING ... | --cap MU_MAX ...]
        (default: the scene's runout.rheologies at its particle_spacing; run `make run` first).
@@ -130,6 +133,26 @@ def spread(rows: list[dict]) -> dict:
     return out
 
 
+def deposit_state(xy: np.ndarray, speed: np.ndarray, series: np.ndarray, support: float,
+                  front_initial: float, mass_fraction: float) -> dict:
+    """What the mass is doing when the run stops (slidechain.runout.sph.stop_state: the share
+    still moving, the front's speed, the deposit at rest) and how it hangs together: particles
+    closer than the kernel support (2h) are linked, the body is the largest linked set."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    out = run_sph.stop_state(xy[:, 0], speed, series[:, 0], series[:, 2], front_initial, mass_fraction)
+    pairs = cKDTree(xy).query_pairs(support, output_type="ndarray")
+    g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(xy), len(xy)))
+    ncomp, lab = connected_components(g, directed=False)
+    big = lab == np.bincount(lab).argmax()
+    d = np.sign(xy[:, 0].mean() - front_initial) * (xy[big, 0] - front_initial)
+    out.update(linked_sets=int(ncomp), body_share=float(big.mean()),
+               body_front_travel_m=float(np.quantile(d, 1.0 - mass_fraction)))
+    return out
+
+
 def perturb_particles(path: Path, seed: int, step: float = 1e-6) -> None:
     """Move every particle of particles.csv by +-step in x and in y (signs drawn with seed)."""
     data = read_array(path)
@@ -172,6 +195,9 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
                              ndmin=2)
             surf = np.asarray(scene["section"]["surface"], float)
             foot = float(surf[surf[:, 1] <= surf[:, 1].min() + 1e-9, 0].max())  # end of the bench
+            v = np.linalg.norm(np.asarray(last.point_data["velocity"], float)[:, :2], axis=1)
+            series = read_array(work / "runout" / f"sph_{law}" / "series.csv")
+            case = json.loads((work / "runout" / f"sph_{law}" / "case.json").read_text())
             rows.append({
                 "rheology": law, "particles": rec["particles"], "dx_m": rec["dx"], "perturbation_seed": seed,
                 "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"],
@@ -188,6 +214,9 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
                 "bed_friction_angle_deg": rec.get("bed_friction_angle_deg"),
                 "density_ratio_min": m.get("density_ratio_min"), "density_floor_hits": m.get("density_floor_hits"),
                 "peak_ke_J_per_m": m["peak_ke"], "final_ke_J_per_m": m["final_ke"],
+                **deposit_state(np.asarray(last.points, float)[:, :2], v, series,
+                                2 * float(case.get("h_factor", 1.5)) * rec["dx"], m["front_initial"],
+                                m["front_mass_fraction"]),
             })
             print(json.dumps(rows[-1]), flush=True)
     return rows

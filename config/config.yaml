@@ -170,7 +170,10 @@ runout:
   end_time: 40.0
   # CHOICE (not converged, issue 14): the power law's viscosity cap stays at the schema's
   # 1e3 Pa s. 3e3 / 1e4 move the 1 % front from 182.8 to 170.5 / 233.9 m and lower the peak
-  # kinetic energy by 10 / 15 %, in benchmarks/results/ruedlingen_sph_cap.json.
+  # kinetic energy by 10 / 15 %, in benchmarks/results/ruedlingen_sph_cap.json; 1e5 / 1e6 give a
+  # peak KE of 2.19 / 2.37 MJ/m against 2.67 at 1e4 (at 1e5 the run does not stop within 40 s),
+  # benchmarks/results/ruedlingen_sph_cap_high.json. The cap does not clip the Bingham law,
+  # whose own bound is M mu_B = 1e4 Pa s (eq. 17).
   viscosity_cap: 1.0e+3
   # CHOICE: the paper's bed, the rheology's shear through the Navier slip length (0.009 m, the
   # schema's default). A Coulomb bed of the silty sand's 32 deg (bed_friction_angle: 32) stops the

@@ -300,6 +300,52 @@ def test_report_says_how_much_of_the_sph_deposit_is_a_thin_sheet(wet_report):
     assert f"{law}: {100 * r['thin_particle_fraction']:.0f} % over {rp.fmt(r['thin_length_m'], 3)} m" in md
 
 
+def test_report_says_what_was_still_moving_when_the_sph_run_stopped(wet_report):
+    """The report's share of SPH particles still moving at the stop against the last frame,
+    counted here (speed over the bed above REST_SPEED), and the front tip's speed against the
+    series (front difference over the last 0.5 s). Exact up to the frame's float32 speeds."""
+    import meshio
+
+    from slidechain.runout import sph as run_sph
+
+    scene, d, rep, md, _ = wet_report
+    law = scene["runout"]["rheologies"][0]
+    r = next(r for r in rep["runout"] if r["solver"] == "SPH" and r["rheology"] == law)
+    folder = d / "runout" / f"sph_{law}"
+    m = json.loads((folder / "metrics.json").read_text())
+    fr = meshio.read(folder / m["frames"][-1])
+    x = np.asarray(fr.points, float)[:, 0]
+    on = run_sph.over_bed(x, np.loadtxt(folder / "terrain.csv", delimiter=",", skiprows=1, ndmin=2))
+    speed = np.linalg.norm(np.asarray(fr.point_data["velocity"], float)[on, :2], axis=1)
+    a = r["at_stop"]
+    assert a["moving_share"] == pytest.approx(np.mean(speed > run_sph.REST_SPEED), abs=1e-12)
+    assert a["fastest_m_s"] == pytest.approx(speed.max(), rel=1e-12)
+    s = read_columns(folder / "series.csv")
+    k = s["t"] >= s["t"][-1] - 0.5
+    assert a["front_speed_m_s"] == pytest.approx(abs(s["front"][k][-1] - s["front"][k][0])
+                                                 / (s["t"][k][-1] - s["t"][k][0]), rel=1e-12)
+    assert f"{law}: {100 * a['moving_share']:.1f} % of the particles" in md
+
+
+def test_stop_state_on_a_known_deposit():
+    """stop_state on a deposit built by hand: 97 particles at rest at travel 0, 1, ..., 96 m from
+    an initial front at x = 0 (downslope -x) and 3 gliding beyond at 5 m/s; a front moving at 2 m/s
+    in the series. Exact: 3 % moving with all the kinetic energy, front speed 2 m/s, the resting
+    deposit's farthest particle at 96 m and its 1 % front where numpy's linear quantile puts it."""
+    from slidechain.runout.sph import stop_state
+
+    x = np.concatenate([-np.arange(97.0), [-120.0, -130.0, -140.0]])
+    speed = np.concatenate([np.full(97, 0.01), np.full(3, 5.0)])
+    t = np.linspace(0.0, 10.0, 101)
+    a = stop_state(x, speed, t, -2.0 * t, 0.0, 0.01)
+    assert a["moving_share"] == pytest.approx(0.03, abs=1e-15)
+    assert a["moving_ke_share"] == pytest.approx(75.0 / (75.0 + 97e-4), rel=1e-12)
+    assert a["front_speed_m_s"] == pytest.approx(2.0, rel=1e-12)
+    assert a["rest_farthest_travel_m"] == 96.0
+    assert a["rest_front_travel_m"] == pytest.approx(0.99 * 96.0, rel=1e-12)
+    assert stop_state(x, np.full(100, 1.0), t, -2.0 * t, 0.0, 0.01).get("rest_front_travel_m") is None
+
+
 def test_sph_peak_speed_leaves_out_particles_that_ran_off_the_bed(tmp_path):
     """The report's SPH peak velocity is the flow's: a particle past the end of the bed the run
     used (sph_<law>/terrain.csv) falls freely until it leaves the domain, so its speed (here 30
@@ -311,7 +357,7 @@ def test_sph_peak_speed_leaves_out_particles_that_ran_off_the_bed(tmp_path):
     (d / "terrain.csv").write_text("x,y\n-10,0\n10,0\n")
     (d / "case.json").write_text(json.dumps({"dx": 0.5}))
     (d / "deposit.csv").write_text("x,thickness,count\n0,0.5,2\n")
-    (d / "series.csv").write_text("t,kinetic_energy\n0,0\n1,5\n2,0.01\n")
+    (d / "series.csv").write_text("t,kinetic_energy,front\n0,0,1\n1,5,-2\n2,0.01,-5\n")
     frames = []
     for k, (t, x, u) in enumerate(((0.0, [0.0, 1.0], [0.0, 0.0]), (1.0, [-5.0, 2.0], [7.0, 3.0]),
                                    (2.0, [-12.0, 2.0], [30.0, 1.0]))):

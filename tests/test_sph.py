@@ -25,6 +25,7 @@ import pytest
 from conftest import IN_CI, ROOT, require
 from slidechain.core.physics import bulk_density
 from slidechain.runout import rheology as rh
+from slidechain.runout import transition
 
 BUILD = ROOT / "build" / "sph"
 BINARY = BUILD / "slidechain-sph"
@@ -87,6 +88,29 @@ def test_rheology_matches_python_reference(sph_build: Path, tmp_path: Path, law:
     np.testing.assert_allclose(mu_cpp, mu_py, rtol=1e-10, atol=0)
     np.testing.assert_allclose(rho_cpp, bulk_density(pts[:, 0], 0.4, 2625.0, 1000.0), rtol=1e-12)
     assert np.all(mu_cpp <= coeffs["mu_max"])
+
+
+def test_viscosity_cap_never_clips_a_bounded_law(sph_build: Path, tmp_path: Path) -> None:
+    """runout.viscosity_cap bounds only the laws without a bound of their own: the transition's
+    bi-viscous Bingham coefficients give eq. 17 exactly in the compiled solver, M mu_B below the
+    yield shear rate tau_y / (M mu_B) (1e4 Pa s at the schema's defaults, above its cap 1e3), and
+    (tau_y + mu_B (gd - gd_y)) / gd above it; the power law keeps the cap (issue 14)."""
+    runout = {"viscosity_cap": 1e3, "bingham_viscosity": 1.0, "bingham_yield_stress": 100.0, "bingham_M": 1e4}
+    grain = {"diameter": 2e-4, "particle_density": 2650.0}
+    bing = transition.rheology_coeffs("bingham_biviscous", runout, grain)
+    assert transition.rheology_coeffs("saturation_power_law", runout, grain)["mu_max"] == 1e3
+    assert transition.rheology_coeffs("newtonian", {**runout, "bingham_viscosity": 5e3}, grain)["mu_max"] == 5e3
+    case = {"dx": 0.01, "end_time": 1.0, "rheology": "bingham_biviscous", "rheology_coeffs": bing,
+            "density": {"model": "bulk_eq16", "rho_p": 2650.0, "rho_water": 1000.0, "porosity": 0.4}}
+    (tmp_path / "case.json").write_text(json.dumps(case))
+    gd = np.array([1e-6, 1e-3, 5e-3, 9.9e-3, 1e-2, 0.1, 1.0, 30.0])
+    (tmp_path / "points.csv").write_text("S,gamma_dot,pressure\n" + "".join(f"1.0,{float(g)!r},0.0\n" for g in gd))
+    r = subprocess.run([str(BINARY), "rheology", str(tmp_path / "case.json"), str(tmp_path / "points.csv")],
+                       capture_output=True, text=True, check=True)
+    mu = np.array([float(row["mu"]) for row in csv.DictReader(io.StringIO(r.stdout))])
+    gdy = 100.0 / 1e4                     # eq. 17: the yield shear rate tau_y / (M mu_B)
+    expected = np.where(gd <= gdy, 1e4, (100.0 + 1.0 * (gd - gdy)) / gd)
+    np.testing.assert_allclose(mu, expected, rtol=1e-12)
 
 
 def _dam_break_case(d: Path, dx: float = 0.1, end_time: float = 0.12) -> Path:

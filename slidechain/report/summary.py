@@ -196,6 +196,11 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
            "lost_unit": "particles", "wall_time_s": m["wall_time_s"], "steps": m["steps"]}
     out.update(travel_angles(top, tip, tuple(cent[0]), tuple(cent[-1])))
     out.update(thin_deposit(d))
+    from slidechain.runout.sph import stop_state
+
+    x_last = np.asarray(fr.points, float)[on, 0]
+    out["at_stop"] = stop_state(x_last, np.hypot(v[on, 0], v[on, 1]), s["t"], s["front"],
+                                m["front_initial"], m.get("front_mass_fraction", 0.0)) if on.any() else None
     return out
 
 
@@ -705,6 +710,21 @@ def markdown(rep: dict) -> str:
                       "its basal friction, and so how far the front runs, are set by the discretisation "
                       "(the spacing, and the wall guard the sheet rests on) more than by the rheology "
                       "(sph/README.md, \"Density floor\")."), ""]
+        stops = [r for r in rep["runout"] if r.get("status") == "ok" and r.get("at_stop")]
+        if stops:
+            md += [f"What was still moving when the SPH run stopped (last frame; faster than "
+                   f"{fmt(stops[0]['at_stop']['rest_speed_m_s'])} m/s): " + "; ".join(
+                       f"{r['rheology']}: {100 * a['moving_share']:.1f} % of the particles (up to "
+                       f"{fmt(a['fastest_m_s'], 3)} m/s) with {100 * a['moving_ke_share']:.0f} % of the "
+                       f"kinetic energy left, the front tip moving at {fmt(a['front_speed_m_s'], 3)} m/s over "
+                       f"the last {fmt(a['front_speed_window_s'])} s"
+                       + (f"; the deposit at rest (the other particles) has its front tip "
+                          f"{fmt(a['rest_front_travel_m'])} m from the initial one (front travel "
+                          f"{fmt(r['front_travel_m'])} m)" if "rest_front_travel_m" in a else "")
+                       for r in stops for a in [r["at_stop"]])
+                   + ". The kinetic-energy stop (below " f"{100 * STOP_FRACTION:g} % of the peak) can come "
+                   "while a few particles still glide; where they carry the front tip, the front travel "
+                   "is theirs, not the deposit's (issue 14).", ""]
         spread = rep.get("runout_spread")
         if spread:
             md += ["How far the SPH front travel is a number: the same failed mass run again with every "

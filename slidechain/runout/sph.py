@@ -53,6 +53,35 @@ def over_bed(x: np.ndarray, bed: np.ndarray) -> np.ndarray:
     return (x >= bed[:, 0].min()) & (x <= bed[:, 0].max())
 
 
+REST_SPEED = 0.1      # m/s: a particle slower than this when the run stops is part of the deposit at rest
+FRONT_SPEED_WINDOW = 0.5  # s: the front's speed at the stop is taken over the last FRONT_SPEED_WINDOW of series.csv
+
+
+def stop_state(x: np.ndarray, speed: np.ndarray, t: np.ndarray, front: np.ndarray,
+               front_initial: float, mass_fraction: float) -> dict:
+    """What the mass was doing when the run stopped (issue 14): the kinetic-energy stop (KE below
+    1 % of its peak) can come while a few particles still glide, and the front beyond which
+    ``mass_fraction`` of the mass lies is then theirs. From the last frame (particle x and speed)
+    and series.csv (t, front): the share of the particles faster than REST_SPEED, their share of
+    the kinetic energy left (equal masses assumed), the fastest, the front's mean speed over the
+    last FRONT_SPEED_WINDOW s, and the deposit at rest (the other particles): its front beyond
+    which ``mass_fraction`` of it lies, as travel from the initial front, and its farthest particle."""
+    moving = speed > REST_SPEED
+    k = t >= t[-1] - FRONT_SPEED_WINDOW
+    span = float(t[k][-1] - t[k][0])
+    sign = 1.0 if front[-1] >= front_initial else -1.0
+    out = {"rest_speed_m_s": REST_SPEED, "moving_share": float(moving.mean()),
+           "moving_ke_share": float((speed[moving] ** 2).sum() / max(float((speed ** 2).sum()), 1e-300)),
+           "fastest_m_s": float(speed.max()),
+           "front_speed_m_s": float(abs(front[k][-1] - front[k][0]) / span) if span > 0 else 0.0,
+           "front_speed_window_s": FRONT_SPEED_WINDOW}
+    if (~moving).any():
+        d = sign * (x[~moving] - front_initial)
+        out.update(rest_front_travel_m=float(np.quantile(d, 1.0 - mass_fraction)),
+                   rest_farthest_travel_m=float(d.max()))
+    return out
+
+
 def clear_outputs(outdir: Path) -> None:
     """Remove an earlier run's frames and results, so that the folder holds this run's only."""
     shutil.rmtree(outdir / "frames", ignore_errors=True)

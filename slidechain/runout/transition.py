@@ -146,14 +146,23 @@ def sample_S(failed_mass_vtu: Path, pts: np.ndarray) -> np.ndarray:
 
 
 def rheology_coeffs(law: str, runout: dict, grain: dict) -> dict:
-    c = {"mu_max": runout["viscosity_cap"]}
+    """The case's rheology_coeffs of one law. runout.viscosity_cap bounds the laws whose viscosity
+    has no bound of its own (the Table 1 power law and mu(I): mu -> infinity as I -> 0). The
+    bi-viscous Bingham law is bounded by its unyielded branch, M mu_B (eq. 17), and a Newtonian
+    fluid by mu: for those mu_max is at least that bound, so the cap never clips the law
+    (with the schema's cap 1e3 and M mu_B = 1e4 it did until 2026-12-25: below the yield shear rate
+    the unyielded branch was 1e3 Pa s instead of eq. 17's 1e4, issue 14)."""
+    cap = float(runout["viscosity_cap"])
+    c = {"mu_max": cap}
     if law in ("saturation_power_law", "mu_i"):
         c.update(d_p=grain["diameter"], rho_p=grain["particle_density"], p_min=P_MIN_DEFAULT)
     if law == "bingham_biviscous":
         c.update(mu_B=runout["bingham_viscosity"], tau_y=runout["bingham_yield_stress"],
                  M=runout["bingham_M"])
+        c["mu_max"] = max(cap, float(c["M"]) * float(c["mu_B"]))
     if law == "newtonian":
         c.update(mu=runout["bingham_viscosity"])
+        c["mu_max"] = max(cap, float(c["mu"]))
     return c
 
 

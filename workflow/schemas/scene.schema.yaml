@@ -381,7 +381,7 @@ properties:
       bingham_yield_stress: {type: number, minimum: 0, default: 100.0, description: "Bingham yield stress tau_y (Pa).", maximum: 1.0e+8}
       bingham_viscosity: {type: number, exclusiveMinimum: 0, default: 1.0, description: "Bingham plastic viscosity mu_B (Pa s).", maximum: 1.0e+8}
       bingham_M: {type: number, minimum: 1, default: 1.0e+4, description: "Bi-viscous factor M (eq. 17).", maximum: 1.0e+8}
-      viscosity_cap: {type: number, exclusiveMinimum: 0, default: 1.0e+3, description: "Upper bound of the apparent viscosity (Pa s).", maximum: 1.0e+9}
+      viscosity_cap: {type: number, exclusiveMinimum: 0, default: 1.0e+3, description: "Upper bound of the apparent viscosity (Pa s) of the laws that have none of their own (saturation_power_law and mu_i: mu -> infinity as I -> 0). bingham_biviscous is bounded by M mu_B (eq. 17) and newtonian by its mu; the cap never clips those (mu_max = max(cap, their bound)).", maximum: 1.0e+9}
       interfoam: {type: boolean, default: true, description: "Also run the OpenFOAM interFoam cross-check of each rheology (slidechain/runout/interfoam/run.py) and the SPH-against-interFoam comparison report."}
       frame_interval: {type: number, minimum: 0, maximum: 1.0e+5, default: 0.25, description: "Interval between SPH frames (s, frames/frame_NNNNN.vtu and frames.pvd); 0: the first and the last frame only."}
       interfoam_cell_size: {type: number, minimum: 0, maximum: 100, default: 0, description: "interFoam cell size (m); 0: the SPH particle_spacing."}
