@@ -28,6 +28,9 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        With --floor F (before any of the above): the transition's density floor is F instead of
        transition.DENSITY_FLOOR, and the output file's name ends in _floorF (issue 14: which floor
        lets the finer spacings run, and what it does to the runout).
+       With --stop-fraction F (before any of the above): the run stops when its kinetic energy
+       stays below F of its peak for the hold time, instead of transition.STOP_KE_FRACTION, and
+       the output file's name ends in _stopF (issue 14: how much of the mass still moves at the stop).
        With --bed-friction DEG (before any of the above): runout.bed_friction_angle is DEG (a
        Coulomb bed; the scene's 0 is the Navier slip bed), and the output file's name ends in _bedDEG.
 """
@@ -72,6 +75,12 @@ def main(argv: list[str]) -> int:
         transition.DENSITY_FLOOR = float(argv[k + 1])
         floor = f"_floor{argv[k + 1]}"
         argv = argv[:k] + argv[k + 2:]
+    if "--stop-fraction" in argv:
+        k = argv.index("--stop-fraction")
+        transition.STOP_KE_FRACTION = float(argv[k + 1])
+        scene["runout"]["end_time"] = 2 * END_TIME   # a stricter stop comes later
+        floor += f"_stop{argv[k + 1]}"
+        argv = argv[:k] + argv[k + 2:]
     if "--bed-friction" in argv:
         k = argv.index("--bed-friction")
         scene["runout"]["bed_friction_angle"] = float(argv[k + 1])
@@ -99,7 +108,8 @@ def main(argv: list[str]) -> int:
            "command": "python benchmarks/ruedlingen_sph_runout.py " + " ".join(sys.argv[1:]),
            "scene": scene["scene"]["name"],
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
-           "end_time_cap_s": END_TIME, "density_floor": transition.DENSITY_FLOOR,
+           "end_time_cap_s": scene["runout"]["end_time"], "density_floor": transition.DENSITY_FLOOR,
+           "stop_ke_fraction": transition.STOP_KE_FRACTION,
            "bed_friction_angle_deg": scene["runout"].get("bed_friction_angle", 0.0),
            "rows": rows}
     if perturb:

@@ -162,8 +162,8 @@ runout:
   rheologies: [saturation_power_law, bingham_biviscous]
   # CHOICE (run time): particles 0.15 m apart (1051 for the 25.5 m2 failed mass; not shown to be
   # converged, issue 14: the 1 % front at 0.2 / 0.15 / 0.1 / 0.075 m is 207.9 / 182.8 / 188.9 /
-  # 159.9 m for the saturation law and 249.6 / 242.7 / 219.5 / 215.7 m for Bingham, while one run
-  # at 0.15 m spreads by 34 / 16 % when its particles are moved by 1 um; a 0.075 m run takes 9 min,
+  # 159.9 m for the saturation law and 273.1 / 225.8 / 228.7 / 223.9 m for Bingham, while one run
+  # at 0.15 m spreads by 34 / 8 % when its particles are moved by 1 um; a 0.075 m run takes 9-11 min,
   # benchmarks/results/ruedlingen_sph_spacing.json and ruedlingen_sph_perturb.json). end_time is a
   # cap: both laws stop by kinetic energy at ~20 s; the transition's estimate is 34 s.
   particle_spacing: 0.15
