@@ -28,6 +28,10 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        With --floor F (before any of the above): the transition's density floor is F instead of
        transition.DENSITY_FLOOR, and the output file's name ends in _floorF (issue 14: which floor
        lets the finer spacings run, and what it does to the runout).
+       With --p-min-layer RHO (before any of the above): the pressure floor of the saturation law
+       and mu(I) is RHO g dx / 2 at each particle spacing dx (the weight of half a particle layer
+       of bulk density RHO) instead of transition.P_MIN_DEFAULT (10 Pa), and the output file's name
+       ends in _pminlayerRHO (issue 14, an exploration: a floor that vanishes with the spacing).
        With --stop-fraction F (before any of the above): the run stops when its kinetic energy
        stays below F of its peak for the hold time, instead of transition.STOP_KE_FRACTION, and
        the output file's name ends in _stopF (issue 14: how much of the mass still moves at the stop).
@@ -58,6 +62,7 @@ SRC = ROOT / "results" / "ruedlingen"
 OUT = ROOT / "benchmarks" / "results" / "ruedlingen_sph_runout.json"
 END_TIME = 40.0          # s, the scene's cap: the transition's estimate for this mass is 34 s
 PERCENTILES = (1, 5, 10, 50, 90)
+P_MIN_LAYER_RHO = 0.0    # --p-min-layer RHO: p_min = RHO g dx / 2 instead of transition.P_MIN_DEFAULT
 
 
 def main(argv: list[str]) -> int:
@@ -74,6 +79,12 @@ def main(argv: list[str]) -> int:
         k = argv.index("--floor")
         transition.DENSITY_FLOOR = float(argv[k + 1])
         floor = f"_floor{argv[k + 1]}"
+        argv = argv[:k] + argv[k + 2:]
+    global P_MIN_LAYER_RHO
+    if "--p-min-layer" in argv:
+        k = argv.index("--p-min-layer")
+        P_MIN_LAYER_RHO = float(argv[k + 1])
+        floor += f"_pminlayer{argv[k + 1]}"
         argv = argv[:k] + argv[k + 2:]
     if "--stop-fraction" in argv:
         k = argv.index("--stop-fraction")
@@ -110,6 +121,7 @@ def main(argv: list[str]) -> int:
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
            "end_time_cap_s": scene["runout"]["end_time"], "density_floor": transition.DENSITY_FLOOR,
            "stop_ke_fraction": transition.STOP_KE_FRACTION,
+           "p_min": (f"{P_MIN_LAYER_RHO:g} * 9.81 * dx / 2 Pa" if P_MIN_LAYER_RHO else transition.P_MIN_DEFAULT),
            "bed_friction_angle_deg": scene["runout"].get("bed_friction_angle", 0.0),
            "rows": rows}
     if perturb:
@@ -176,6 +188,8 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
     perturbed, perturb_particles)."""
     scene = json.loads(json.dumps(scene))
     scene["runout"][key] = value
+    if P_MIN_LAYER_RHO:   # the pressure floor of the laws of I: the weight of half a particle layer
+        transition.P_MIN_DEFAULT = P_MIN_LAYER_RHO * 9.81 * float(scene["runout"]["particle_spacing"]) / 2
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
@@ -210,7 +224,7 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
             case = json.loads((work / "runout" / f"sph_{law}" / "case.json").read_text())
             rows.append({
                 "rheology": law, "particles": rec["particles"], "dx_m": rec["dx"], "perturbation_seed": seed,
-                "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"],
+                "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"], "p_min_Pa": transition.P_MIN_DEFAULT,
                 "attempts": len(m["attempts"]), "bed_end_x_m": m["bed_end_x"],
                 "stop_reason": m["stop_reason"], "t_end_s": m["t_end"], "wall_time_s": wall,
                 "front_initial_x_m": m["front_initial"], "front_final_x_m": m["front_final"],
