@@ -54,6 +54,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from slidechain.core.physics import G  # noqa: E402
 from slidechain.core.tables import read_array  # noqa: E402
 from slidechain.runout import sph as run_sph
 from slidechain.runout import transition  # noqa: E402
@@ -121,7 +122,7 @@ def main(argv: list[str]) -> int:
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
            "end_time_cap_s": scene["runout"]["end_time"], "density_floor": transition.DENSITY_FLOOR,
            "stop_ke_fraction": transition.STOP_KE_FRACTION,
-           "p_min": (f"{P_MIN_LAYER_RHO:g} * 9.81 * dx / 2 Pa" if P_MIN_LAYER_RHO else transition.P_MIN_DEFAULT),
+           "p_min": (f"{P_MIN_LAYER_RHO:g} * {G:g} * dx / 2 Pa" if P_MIN_LAYER_RHO else transition.P_MIN_DEFAULT),
            "bed_friction_angle_deg": scene["runout"].get("bed_friction_angle", 0.0),
            "rows": rows}
     if perturb:
@@ -156,7 +157,7 @@ def spread(rows: list[dict]) -> dict:
 
 
 def deposit_state(xy: np.ndarray, speed: np.ndarray, series: np.ndarray, support: float,
-                  front_initial: float, mass_fraction: float) -> dict:
+                  front_initial: float, mass_fraction: float, downslope: str) -> dict:
     """What the mass is doing when the run stops (slidechain.runout.sph.stop_state: the share
     still moving, the front's speed, the deposit at rest) and how it hangs together: particles
     closer than the kernel support (2h) are linked, the body is the largest linked set."""
@@ -164,12 +165,13 @@ def deposit_state(xy: np.ndarray, speed: np.ndarray, series: np.ndarray, support
     from scipy.sparse.csgraph import connected_components
     from scipy.spatial import cKDTree
 
-    out = run_sph.stop_state(xy[:, 0], speed, series[:, 0], series[:, 2], front_initial, mass_fraction)
+    out = run_sph.stop_state(xy[:, 0], speed, series[:, 0], series[:, 2], front_initial, mass_fraction,
+                             downslope)
     pairs = cKDTree(xy).query_pairs(support, output_type="ndarray")
     g = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(xy), len(xy)))
     ncomp, lab = connected_components(g, directed=False)
     big = lab == np.bincount(lab).argmax()
-    d = np.sign(xy[:, 0].mean() - front_initial) * (xy[big, 0] - front_initial)
+    d = (-1.0 if downslope == "-x" else 1.0) * (xy[big, 0] - front_initial)
     out.update(linked_sets=int(ncomp), body_share=float(big.mean()),
                body_front_travel_m=float(np.quantile(d, 1.0 - mass_fraction)))
     return out
@@ -189,7 +191,7 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
     scene = json.loads(json.dumps(scene))
     scene["runout"][key] = value
     if P_MIN_LAYER_RHO:   # the pressure floor of the laws of I: the weight of half a particle layer
-        transition.P_MIN_DEFAULT = P_MIN_LAYER_RHO * 9.81 * float(scene["runout"]["particle_spacing"]) / 2
+        transition.P_MIN_DEFAULT = P_MIN_LAYER_RHO * G * float(scene["runout"]["particle_spacing"]) / 2
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
@@ -240,7 +242,7 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
                 "peak_ke_J_per_m": m["peak_ke"], "final_ke_J_per_m": m["final_ke"],
                 **deposit_state(np.asarray(last.points, float)[:, :2], v, series,
                                 2 * float(case.get("h_factor", 1.5)) * rec["dx"], m["front_initial"],
-                                m["front_mass_fraction"]),
+                                m["front_mass_fraction"], case["output"]["front_direction"]),
             })
             print(json.dumps(rows[-1]), flush=True)
     return rows

@@ -337,13 +337,15 @@ def test_stop_state_on_a_known_deposit():
     x = np.concatenate([-np.arange(97.0), [-120.0, -130.0, -140.0]])
     speed = np.concatenate([np.full(97, 0.01), np.full(3, 5.0)])
     t = np.linspace(0.0, 10.0, 101)
-    a = stop_state(x, speed, t, -2.0 * t, 0.0, 0.01)
+    a = stop_state(x, speed, t, -2.0 * t, 0.0, 0.01, "-x")
     assert a["moving_share"] == pytest.approx(0.03, abs=1e-15)
     assert a["moving_ke_share"] == pytest.approx(75.0 / (75.0 + 97e-4), rel=1e-12)
     assert a["front_speed_m_s"] == pytest.approx(2.0, rel=1e-12)
     assert a["rest_farthest_travel_m"] == 96.0
     assert a["rest_front_travel_m"] == pytest.approx(0.99 * 96.0, rel=1e-12)
-    assert stop_state(x, np.full(100, 1.0), t, -2.0 * t, 0.0, 0.01).get("rest_front_travel_m") is None
+    assert stop_state(x, np.full(100, 1.0), t, -2.0 * t, 0.0, 0.01, "-x").get("rest_front_travel_m") is None
+    # the same deposit mirrored, moving towards +x: the same travel
+    assert stop_state(-x, speed, t, 2.0 * t, 0.0, 0.01, "+x")["rest_front_travel_m"] == pytest.approx(0.99 * 96.0)
 
 
 def test_sph_peak_speed_leaves_out_particles_that_ran_off_the_bed(tmp_path):
@@ -355,7 +357,7 @@ def test_sph_peak_speed_leaves_out_particles_that_ran_off_the_bed(tmp_path):
     d = tmp_path / "sph_saturation_power_law"
     (d / "frames").mkdir(parents=True)
     (d / "terrain.csv").write_text("x,y\n-10,0\n10,0\n")
-    (d / "case.json").write_text(json.dumps({"dx": 0.5}))
+    (d / "case.json").write_text(json.dumps({"dx": 0.5, "output": {"front_direction": "-x"}}))
     (d / "deposit.csv").write_text("x,thickness,count\n0,0.5,2\n")
     (d / "series.csv").write_text("t,kinetic_energy,front\n0,0,1\n1,5,-2\n2,0.01,-5\n")
     frames = []

@@ -199,8 +199,9 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
     from slidechain.runout.sph import stop_state
 
     x_last = np.asarray(fr.points, float)[on, 0]
+    downslope = json.loads((d / "case.json").read_text())["output"]["front_direction"]
     out["at_stop"] = stop_state(x_last, np.hypot(v[on, 0], v[on, 1]), s["t"], s["front"],
-                                m["front_initial"], m.get("front_mass_fraction", 0.0)) if on.any() else None
+                                m["front_initial"], m.get("front_mass_fraction", 0.0), downslope) if on.any() else None
     return out
 
 

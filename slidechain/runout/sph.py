@@ -58,18 +58,19 @@ FRONT_SPEED_WINDOW = 0.5  # s: the front's speed at the stop is taken over the l
 
 
 def stop_state(x: np.ndarray, speed: np.ndarray, t: np.ndarray, front: np.ndarray,
-               front_initial: float, mass_fraction: float) -> dict:
+               front_initial: float, mass_fraction: float, downslope: str) -> dict:
     """What the mass was doing when the run stopped (issue 14): the kinetic-energy stop (KE below
     1 % of its peak) can come while a few particles still glide, and the front beyond which
     ``mass_fraction`` of the mass lies is then theirs. From the last frame (particle x and speed)
     and series.csv (t, front): the share of the particles faster than REST_SPEED, their share of
     the kinetic energy left (equal masses assumed), the fastest, the front's mean speed over the
     last FRONT_SPEED_WINDOW s, and the deposit at rest (the other particles): its front beyond
-    which ``mass_fraction`` of it lies, as travel from the initial front, and its farthest particle."""
+    which ``mass_fraction`` of it lies, as travel from the initial front towards ``downslope``
+    (the case's output.front_direction, "-x" or "+x"), and its farthest particle."""
     moving = speed > REST_SPEED
     k = t >= t[-1] - FRONT_SPEED_WINDOW
     span = float(t[k][-1] - t[k][0])
-    sign = 1.0 if front[-1] >= front_initial else -1.0
+    sign = -1.0 if downslope == "-x" else 1.0
     out = {"rest_speed_m_s": REST_SPEED, "moving_share": float(moving.mean()),
            "moving_ke_share": float((speed[moving] ** 2).sum() / max(float((speed ** 2).sum()), 1e-300)),
            "fastest_m_s": float(speed.max()),
