@@ -19,7 +19,8 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        benchmarks/results/ruedlingen_sph_spacing.json instead (issue 14's convergence study, which
        the report quotes for the run it contains);
        with --cap: one row per rheology and runout.viscosity_cap (Pa s), written to
-       benchmarks/results/ruedlingen_sph_cap.json. A run that fails (blows up) is a row with
+       benchmarks/results/ruedlingen_sph_cap.json (--cap CAP ... --dx D: at spacing D, the file's
+       name ending in _dxD). A run that fails (blows up) is a row with
        stop_reason "failed" and the solver's last error line.
        With --perturb N: N runs per rheology, run k with every particle moved by +-1 um in x and
        in y (signs drawn with seed k; run 0 unperturbed; 1 um is the last digit particles.csv
@@ -28,10 +29,12 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        With --floor F (before any of the above): the transition's density floor is F instead of
        transition.DENSITY_FLOOR, and the output file's name ends in _floorF (issue 14: which floor
        lets the finer spacings run, and what it does to the runout).
-       With --p-min-layer RHO (before any of the above): the pressure floor of the saturation law
-       and mu(I) is RHO g dx / 2 at each particle spacing dx (the weight of half a particle layer
-       of bulk density RHO) instead of transition.P_MIN_DEFAULT (10 Pa), and the output file's name
-       ends in _pminlayerRHO (issue 14, an exploration: a floor that vanishes with the spacing).
+       With --pressure-floor PA (before any of the above): runout.pressure_floor is PA, the
+       pressure floor of the saturation law and mu(I) in Pa (10: the solvers' own floor, the chain's
+       before 2026-12-25; the scene's 0 is the weight of half a particle layer, rho_b g dx / 2), and
+       the output file's name ends in _pfloorPA. (The files *_pminlayer1990.json come from the
+       option --p-min-layer 1990 of commit c65a2b8: p_min = 1990 g dx / 2, the exploration before
+       the layer floor was shipped.)
        With --stop-fraction F (before any of the above): the run stops when its kinetic energy
        stays below F of its peak for the hold time, instead of transition.STOP_KE_FRACTION, and
        the output file's name ends in _stopF (issue 14: how much of the mass still moves at the stop).
@@ -54,7 +57,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from slidechain.core.physics import G  # noqa: E402
 from slidechain.core.tables import read_array  # noqa: E402
 from slidechain.runout import sph as run_sph
 from slidechain.runout import transition  # noqa: E402
@@ -63,7 +65,6 @@ SRC = ROOT / "results" / "ruedlingen"
 OUT = ROOT / "benchmarks" / "results" / "ruedlingen_sph_runout.json"
 END_TIME = 40.0          # s, the scene's cap: the transition's estimate for this mass is 34 s
 PERCENTILES = (1, 5, 10, 50, 90)
-P_MIN_LAYER_RHO = 0.0    # --p-min-layer RHO: p_min = RHO g dx / 2 instead of transition.P_MIN_DEFAULT
 
 
 def main(argv: list[str]) -> int:
@@ -81,11 +82,10 @@ def main(argv: list[str]) -> int:
         transition.DENSITY_FLOOR = float(argv[k + 1])
         floor = f"_floor{argv[k + 1]}"
         argv = argv[:k] + argv[k + 2:]
-    global P_MIN_LAYER_RHO
-    if "--p-min-layer" in argv:
-        k = argv.index("--p-min-layer")
-        P_MIN_LAYER_RHO = float(argv[k + 1])
-        floor += f"_pminlayer{argv[k + 1]}"
+    if "--pressure-floor" in argv:
+        k = argv.index("--pressure-floor")
+        scene["runout"]["pressure_floor"] = float(argv[k + 1])
+        floor += f"_pfloor{argv[k + 1]}"
         argv = argv[:k] + argv[k + 2:]
     if "--stop-fraction" in argv:
         k = argv.index("--stop-fraction")
@@ -105,6 +105,9 @@ def main(argv: list[str]) -> int:
             if flag == "--perturb":
                 perturb = int(argv[k + 1])
             else:
+                if flag == "--cap" and key == "particle_spacing" and len(values) == 1 and "--dx" in sys.argv:
+                    scene["runout"]["particle_spacing"] = values[0]   # --cap ... --dx D: at spacing D
+                    floor += f"_dx{values[0]:g}"
                 key, values = name, [float(v) for v in argv[k + 1:]]
             argv = argv[:k]
             out = OUT.with_name(f"ruedlingen_sph_{stem}.json")
@@ -122,7 +125,9 @@ def main(argv: list[str]) -> int:
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
            "end_time_cap_s": scene["runout"]["end_time"], "density_floor": transition.DENSITY_FLOOR,
            "stop_ke_fraction": transition.STOP_KE_FRACTION,
-           "p_min": (f"{P_MIN_LAYER_RHO:g} * {G:g} * dx / 2 Pa" if P_MIN_LAYER_RHO else transition.P_MIN_DEFAULT),
+           "pressure_floor": (f"{scene['runout']['pressure_floor']:g} Pa"
+                              if float(scene["runout"].get("pressure_floor", 0.0) or 0.0) > 0
+                              else "rho_b g dx / 2 (the weight of half a particle layer)"),
            "bed_friction_angle_deg": scene["runout"].get("bed_friction_angle", 0.0),
            "rows": rows}
     if perturb:
@@ -190,8 +195,6 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
     perturbed, perturb_particles)."""
     scene = json.loads(json.dumps(scene))
     scene["runout"][key] = value
-    if P_MIN_LAYER_RHO:   # the pressure floor of the laws of I: the weight of half a particle layer
-        transition.P_MIN_DEFAULT = P_MIN_LAYER_RHO * G * float(scene["runout"]["particle_spacing"]) / 2
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
@@ -226,7 +229,7 @@ def study(scene: dict, key: str, value: float, laws: list[str], seed: int = 0) -
             case = json.loads((work / "runout" / f"sph_{law}" / "case.json").read_text())
             rows.append({
                 "rheology": law, "particles": rec["particles"], "dx_m": rec["dx"], "perturbation_seed": seed,
-                "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"], "p_min_Pa": transition.P_MIN_DEFAULT,
+                "viscosity_cap_Pa_s": scene["runout"]["viscosity_cap"], "p_min_Pa": rec["pressure_floor_Pa"],
                 "attempts": len(m["attempts"]), "bed_end_x_m": m["bed_end_x"],
                 "stop_reason": m["stop_reason"], "t_end_s": m["t_end"], "wall_time_s": wall,
                 "front_initial_x_m": m["front_initial"], "front_final_x_m": m["front_final"],

@@ -160,21 +160,30 @@ stability:
     - {label: "experiment (15 h after the start of the rain)", time: 54000.0}
 runout:
   rheologies: [saturation_power_law, bingham_biviscous]
-  # CHOICE (run time): particles 0.15 m apart (1051 for the 25.5 m2 failed mass; not shown to be
-  # converged, issue 14: the 1 % front at 0.2 / 0.15 / 0.1 / 0.075 m is 207.9 / 182.8 / 188.9 /
-  # 159.9 m for the saturation law and 273.1 / 225.8 / 228.7 / 223.9 m for Bingham, while one run
-  # at 0.15 m spreads by 34 / 8 % when its particles are moved by 1 um; a 0.075 m run takes 9-11 min,
-  # benchmarks/results/ruedlingen_sph_spacing.json and ruedlingen_sph_perturb.json). end_time is a
-  # cap: both laws stop by kinetic energy at ~20 s; the transition's estimate is 34 s.
-  particle_spacing: 0.15
+  # CHOICE (convergence, issue 14): particles 0.1 m apart (2411 for the 25.5 m2 failed mass), the
+  # coarsest spacing studied at which the median front travel is converged within 2 %. With the pressure floor of the laws of
+  # I at its default (runout.pressure_floor 0: rho_b g dx / 2, the weight of half a particle layer)
+  # the 1 % front at 0.2 / 0.15 / 0.1 / 0.075 m is 167.2 / 139.7 / 118.3 / 121.1 m for the
+  # saturation law and 273.1 / 225.8 / 228.7 / 223.9 m for Bingham; four runs with the particles
+  # moved by 1 um spread by 3.1 / 3.3 % at 0.1 m (13 % for the saturation law at 0.15 m), and the
+  # median at 0.1 m (120.6 m) is -1.3 % from the one at 0.075 m (122.3 m; benchmarks/results/ruedlingen_sph_spacing.json,
+  # ruedlingen_sph_perturb.json, ruedlingen_sph_perturb_dx0.075.json; sph/README.md "Pressure
+  # floor"). It costs 2-4x the run time of 0.15 m (119 / 206 s against 35 / 61 s for the two laws).
+  # end_time is a cap: both laws stop by kinetic energy at 11-17 s; the transition's estimate is 34 s.
+  particle_spacing: 0.1
   end_time: 40.0
   # CHOICE (not converged, issue 14): the power law's viscosity cap stays at the schema's
-  # 1e3 Pa s. 3e3 / 1e4 move the 1 % front from 182.8 to 170.5 / 233.9 m and lower the peak
-  # kinetic energy by 10 / 15 %, in benchmarks/results/ruedlingen_sph_cap.json; 1e5 / 1e6 give a
-  # peak KE of 2.19 / 2.37 MJ/m against 2.67 at 1e4 (at 1e5 the run does not stop within 40 s),
-  # benchmarks/results/ruedlingen_sph_cap_high.json. The cap does not clip the Bingham law,
-  # whose own bound is M mu_B = 1e4 Pa s (eq. 17).
+  # 1e3 Pa s, at which the spacing and perturbation studies were made. At 0.1 m with the layer
+  # pressure floor, caps of 1e3 / 1e4 / 1e5 / 1e6 / 1e7 Pa s give a 1 % front of 118.3 / 123.0 /
+  # 106.7 / 108.0 / 117.8 m (within +-7 %, no trend) and a peak kinetic energy of 3.01 / 2.72 /
+  # 2.16 / 2.58 / 2.66 MJ/m (benchmarks/results/ruedlingen_sph_cap_dx0.1.json; sph/README.md
+  # "Pressure floor"). The cap does not clip the Bingham law, whose own bound is M mu_B = 1e4 Pa s
+  # (eq. 17).
   viscosity_cap: 1.0e+3
+  # CHOICE (issue 14, the schema's default written out): the pressure floor of the laws of I in
+  # the SPH is the weight of half a particle layer, rho_b g dx / 2 (906 Pa at 0.1 m); interFoam keeps
+  # 10 Pa (slidechain/runout/transition.py, PRESSURE_FLOOR). A value > 0 (Pa) is used by both.
+  pressure_floor: 0.0
   # CHOICE: the paper's bed, the rheology's shear through the Navier slip length (0.009 m, the
   # schema's default). A Coulomb bed of the silty sand's 32 deg (bed_friction_angle: 32) stops the
   # mass within ~10 s near the slope foot (1 % front 37.5 / 43.9 / 51.9 / 59.7 m at 0.2 / 0.15 /

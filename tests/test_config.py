@@ -74,6 +74,8 @@ BAD = [
      "runout.rheologies[1] = 'plastic'", "must be one of: saturation_power_law"),
     ("bed_friction_angle_too_steep", [(["runout", "bed_friction_angle"], 75.0)],
      "runout.bed_friction_angle = 75.0", "must be <= 60"),
+    ("negative_pressure_floor", [(["runout", "pressure_floor"], -5.0)],
+     "runout.pressure_floor = -5.0", "must be >= 0"),
     ("material_not_defined", [(["section", "layers", 0, "material"], "clay")],
      "section.layers[0].material = 'clay'", "material used but not defined"),
     ("open_section", [(["section", "surface"], [[0.0, 0.15], [0.5, 0.15], [1.62, 0.85], [2.3, 0.85]])],

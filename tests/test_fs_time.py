@@ -10,7 +10,6 @@ Also: interpolation of the snapshots in time is exact for fields linear in time.
 from __future__ import annotations
 
 import copy
-import csv
 import json
 import time
 from pathlib import Path
@@ -202,6 +201,34 @@ def test_transition_writes_the_bed_the_scene_asks_for(runout, tmp_path):
         assert case["walls"]["friction"] == pytest.approx(np.tan(np.radians(30.0)), rel=1e-12)
 
 
+def test_transition_sets_the_pressure_floor_the_scene_asks_for(runout, tmp_path):
+    """runout.pressure_floor 0 (the schema's default): the SPH's floor of the laws of I is the
+    weight of half a particle layer, rho_b g dx / 2, rho_b the particles' mean bulk density of
+    eq. 16 (computed here from particles.csv with the silt's default grain: rho_p 2650, kappa
+    0.4), times mass_scale like every stress of the case (transition.py, PRESSURE_FLOOR), to 1e-8
+    (particles.csv holds S to 1e-6, the transition used it unrounded); > 0: that value (times
+    mass_scale, to 1e-12); Bingham has none."""
+    from slidechain.runout import transition
+
+    scene, d, rec, _ = runout
+    S = np.loadtxt(d / "runout" / rec["particles_file"], delimiter=",", skiprows=1)[:, 2]
+    layer = np.mean(0.6 * 2650.0 + 0.4 * S * 1000.0) * 9.81 * rec["dx"] / 2.0
+    assert scene["runout"]["pressure_floor"] == 0.0
+    assert rec["pressure_floor_Pa"] == pytest.approx(layer, rel=1e-8)
+    case = json.loads((d / "runout" / rec["cases"]["saturation_power_law"]).read_text())
+    assert case["rheology_coeffs"]["p_min"] == pytest.approx(rec["pressure_floor_Pa"] * rec["mass_scale"], rel=1e-12)
+    bing = json.loads((d / "runout" / rec["cases"]["bingham_biviscous"]).read_text())
+    assert "p_min" not in bing["rheology_coeffs"]
+    fixed = json.loads(json.dumps(scene))
+    fixed["runout"]["pressure_floor"] = 25.0
+    fixed["runout"]["rheologies"] = ["saturation_power_law", "mu_i"]
+    rec25 = transition.build(fixed, d / "stability", tmp_path / "runout")
+    assert rec25["pressure_floor_Pa"] == 25.0
+    for law in fixed["runout"]["rheologies"]:
+        case = json.loads((tmp_path / "runout" / rec25["cases"][law]).read_text())
+        assert case["rheology_coeffs"]["p_min"] == pytest.approx(25.0 * rec25["mass_scale"], rel=1e-12)
+
+
 def test_sph_runout_stops_by_kinetic_energy_on_the_bed(runout):
     """The SPH run of the failed mass ends with a deposit: stopped by the kinetic-energy
     criterion (KE below 1 % of its peak for 0.5 s, slidechain/runout/transition.py), not by the end time,
@@ -242,6 +269,29 @@ def test_interfoam_conserves_the_slide_and_moves_it_downslope(foam_runout):
         assert m["volume_initial_m2"] == pytest.approx(failure["area_m2"], rel=0.05)
         assert m["front_final"] < m["front_initial"]          # this slope faces -x
         assert 0.0 < m["centroid_travel"] <= bound, (law, m["centroid_travel"], bound)
+
+
+def test_interfoam_keeps_its_own_pressure_floor(foam_runout):
+    """The SPH's layer floor (rho_b g dx / 2) does not carry over to interFoam, whose cell-centred
+    pressure holds the weight above each cell's centre: the case's transportProperties give the
+    library's 10 Pa (transition.P_MIN_DEFAULT), and the other coefficients the SPH case's divided
+    by mass_scale (relative 1e-12)."""
+    import re
+
+    from slidechain.runout import transition
+
+    _, d, rec, _, _, _ = foam_runout
+    text = (d / "runout" / "foam_saturation_power_law" / "case" / "constant" / "transportProperties").read_text()
+    block = text[text.index("slidechainRheologyCoeffs"):]
+
+    def value(key: str) -> float:
+        return float(re.search(rf"\b{key}\s+([^;\s]+);", block).group(1))
+
+    assert value("p_min") == transition.P_MIN_DEFAULT
+    case = json.loads((d / "runout" / rec["cases"]["saturation_power_law"]).read_text())
+    for k in ("rho_p", "mu_max"):
+        assert value(k) == pytest.approx(case["rheology_coeffs"][k] / rec["mass_scale"], rel=1e-12)
+    assert case["rheology_coeffs"]["p_min"] / rec["mass_scale"] > 10 * transition.P_MIN_DEFAULT
 
 
 def test_sph_and_interfoam_agree_on_the_same_failed_mass(foam_runout):

@@ -273,6 +273,43 @@ def test_runout_spacing_is_quoted_for_its_run_with_the_change_between_the_finest
     assert rp.runout_spacing(rep, tmp_path / "missing") is None
 
 
+def test_runout_spacing_judges_the_medians_where_both_finest_spacings_were_perturbed(tmp_path):
+    """With a perturbation study at each of the two finest spacings whose unperturbed run is the
+    spacing study's row there (front travel to 1e-6 m), the report judges convergence on their
+    medians: (121.0 - 120.6) / 121.0 = +0.33 % here, by hand, converged within 2 % although the
+    single runs differ by (121.1 - 118.3) / 121.1 = +2.3 %; a study whose unperturbed run is not
+    the row (an edited or older run) is not used, and the single-run rule applies again."""
+    law = "saturation_power_law"
+    rows = [{"rheology": law, "dx_m": dx, "stop_reason": "ke_below_fraction", "runout_m": L, "t_end_s": 11.0,
+             "peak_ke_J_per_m": 3.0e6, "wall_time_s": 100.0} for dx, L in ((0.15, 139.7), (0.1, 118.3), (0.075, 121.1))]
+    (tmp_path / rp.SPACING_FILE).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
+
+    def study(base: float, median: float, lo: float, hi: float) -> dict:
+        return {"scene": "ruedlingen", "rows": [{"rheology": law, "perturbation_seed": 0, "runout_m": base,
+                                                  "stop_reason": "ke_below_fraction"}],
+                "spread": {law: {"runout_m": {"median": median, "min": lo, "max": hi, "runs": 4,
+                                              "range_over_median": (hi - lo) / median}}}}
+    (tmp_path / rp.PERTURB_FILE).write_text(json.dumps(study(118.3, 120.6, 118.3, 122.1)))
+    (tmp_path / "ruedlingen_sph_perturb_dx0.075.json").write_text(json.dumps(study(121.1, 121.0, 119.0, 123.0)))
+    run = {"solver": "SPH", "status": "ok", "rheology": law, "front_travel_m": 118.3}
+    rep = {"scene": "ruedlingen", "runout": [run]}
+    got = rp.runout_spacing(rep, tmp_path)[law]
+    assert got["finest_pair_change"] == pytest.approx((121.1 - 118.3) / 121.1, rel=1e-12)
+    m = got["medians"]
+    assert m["dx_m"] == [0.1, 0.075] and m["median_m"] == [120.6, 121.0] and m["runs"] == [4, 4]
+    assert m["change"] == pytest.approx((121.0 - 120.6) / 121.0, rel=1e-12)
+    assert m["this_vs_finest"] == pytest.approx((118.3 - 121.0) / 121.0, rel=1e-12)
+    assert got["converged"] is True and got["within_spread"] is False
+    md = rp.markdown_runout_spacing({"runout_spacing": {law: got}})
+    assert "the medians of 4 / 4 runs moved by 1 um are 120.6 / 121 m" in md
+    assert "a change of +0.3 %, so the median front travel is converged within 2 % at dx 0.1 m" in md
+    # the 0.075 m study of another run (its unperturbed front is not the row's): medians unused
+    (tmp_path / "ruedlingen_sph_perturb_dx0.075.json").write_text(json.dumps(study(121.2, 121.0, 119.0, 123.0)))
+    got = rp.runout_spacing(rep, tmp_path)[law]
+    assert got["medians"] is None and got["converged"] is False
+    assert "the medians" not in rp.markdown_runout_spacing({"runout_spacing": {law: got}})
+
+
 def test_report_says_how_much_of_the_sph_deposit_is_a_thin_sheet(wet_report):
     """The thin-sheet share of the report against the final SPH frame, binned here independently
     (bins of dx in x; a bin's thickness is its highest minus its lowest particle plus dx, as the

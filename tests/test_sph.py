@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import IN_CI, ROOT, require
+from conftest import ROOT, require
 from slidechain.core.physics import bulk_density
 from slidechain.runout import rheology as rh
 from slidechain.runout import transition

@@ -342,8 +342,12 @@ VERIFICATION = ROOT / "benchmarks" / "results"
 PERTURB_FILE = "ruedlingen_sph_perturb.json"
 SPACING_FILE = "ruedlingen_sph_spacing.json"
 CONVERGED = 0.02       # issue 14: a front travel that moves by less between the two finest spacings
+# the perturbation studies at spacings other than the scene's (benchmarks/ruedlingen_sph_runout.py
+# --perturb N --dx D, renamed to ..._dx<D>.json): the median front travel at the finest spacings
+PERTURB_DX_FILES = ("ruedlingen_sph_perturb_dx0.075.json", "ruedlingen_sph_perturb_dx0.15.json")
 VERIFICATION_FILES = ("sph_column_collapse.json", "sph_column_collapse.png",
-                      "sph_granular_collapse.json", "sph_granular_collapse.png", PERTURB_FILE, SPACING_FILE)
+                      "sph_granular_collapse.json", "sph_granular_collapse.png", PERTURB_FILE, SPACING_FILE,
+                      *PERTURB_DX_FILES)
 
 
 def sph_verification(report: Path, src: Path = VERIFICATION) -> dict | None:
@@ -394,9 +398,26 @@ def runout_spread(rep: dict, src: Path = VERIFICATION) -> dict | None:
     return out or None
 
 
+def perturbed_median(src: Path, scene_name: str, law: str, row: dict) -> dict | None:
+    """The front travel over the perturbed runs (median, min, max, runs, range_over_median) at the
+    spacing of ``row`` (a row of the spacing study), from the perturbation study whose unperturbed
+    run of ``law`` is that row (the same front travel to 1e-6 m): PERTURB_FILE (the scene's
+    spacing) or ruedlingen_sph_perturb_dx<D>.json. None where no study matches."""
+    for name in (PERTURB_FILE, f"ruedlingen_sph_perturb_dx{row['dx_m']:g}.json"):
+        d = _read_json(src / name)
+        if d is None or d.get("scene") != scene_name:
+            continue
+        base = [x for x in d.get("rows", []) if x.get("rheology") == law and x.get("perturbation_seed") == 0
+                and x.get("stop_reason") != "failed"]
+        v = d.get("spread", {}).get(law, {}).get("runout_m")
+        if base and v and abs(base[0]["runout_m"] - row["runout_m"]) <= 1e-6:
+            return {"file": name, **v}
+    return None
+
+
 def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
     """The SPH front travel of this failed mass against the particle spacing (the stored study
-    benchmarks/ruedlingen_sph_spacing.json, sph/README.md "Density floor"), per rheology: quoted only
+    benchmarks/ruedlingen_sph_spacing.json, sph/README.md "Pressure floor"), per rheology: quoted only
     where one of the study's rows is this run (the same front travel to 1e-6 m). Gives the rows
     (spacing, front travel, stop time, peak KE, wall time; failed runs with their error), the
     change of the front travel between the two finest spacings that ran, whether it is below
@@ -404,7 +425,9 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
     more than a small change: a single run's front spreads when its particles are moved by 1 um
     (runout_spread, rep["runout_spread"]), so the change counts only where that spread is known
     and below CONVERGED too; "within_spread" says when the change is below CONVERGED but the
-    spread is not."""
+    spread is not. Where both finest spacings have a perturbation study (perturbed_median), the
+    answer is the medians': "medians" gives them, their runs and ranges, and their change, and
+    converged is that change below CONVERGED (a single run's spread is then quoted beside it)."""
     d = _read_json(src / SPACING_FILE)
     if d is None or d.get("scene") != rep["scene"]:
         return None
@@ -421,6 +444,13 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
         change = (b["runout_m"] - a["runout_m"]) / b["runout_m"]
         sp = (rep.get("runout_spread") or {}).get(r["rheology"], {}).get("runout_m", {}).get("range_over_median")
         small = abs(change) < CONVERGED
+        ma, mb = (perturbed_median(src, rep["scene"], r["rheology"], x) for x in (a, b))
+        med = None
+        if ma and mb:
+            med = {"dx_m": [a["dx_m"], b["dx_m"]], "median_m": [ma["median"], mb["median"]],
+                   "runs": [ma["runs"], mb["runs"]], "range_over_median": [ma["range_over_median"], mb["range_over_median"]],
+                   "files": [ma["file"], mb["file"]], "change": (mb["median"] - ma["median"]) / mb["median"],
+                   "this_vs_finest": (r["front_travel_m"] - mb["median"]) / mb["median"]}
         out[r["rheology"]] = {
             "rows": [{"dx_m": x["dx_m"], "particles": x.get("particles"), "stop_reason": x["stop_reason"],
                       "runout_m": x.get("runout_m"), "t_end_s": x.get("t_end_s"),
@@ -428,8 +458,9 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
                       "error": x.get("error")} for x in rows],
             "this_dx_m": this[0]["dx_m"], "finest_pair_dx_m": [a["dx_m"], b["dx_m"]],
             "finest_pair_change": change, "spread": sp,
-            "converged": small and sp is not None and sp < CONVERGED,
-            "within_spread": small and (sp is None or sp >= CONVERGED),
+            "medians": med,
+            "converged": (abs(med["change"]) < CONVERGED) if med else (small and sp is not None and sp < CONVERGED),
+            "within_spread": False if med else (small and (sp is None or sp >= CONVERGED)),
             "this_vs_finest": (r["front_travel_m"] - b["runout_m"]) / b["runout_m"], "command": d.get("command")}
     return out or None
 
@@ -636,6 +667,17 @@ def bed_sentence(phi: float | None) -> str:
     return "SPH bed: the rheology's own shear through the Navier slip length (runout.bed_friction_angle 0)."
 
 
+def markdown_medians(v: dict) -> str:
+    """The spacing paragraph's clause on the medians of the perturbed runs at the finest pair."""
+    m = v["medians"]
+    (a, _), (ma, mb), (na, nb), (ra, rb) = m["dx_m"], m["median_m"], m["runs"], m["range_over_median"]
+    return (f" in one run each; the medians of {na} / {nb} runs moved by 1 um are {fmt(ma)} / {fmt(mb)} m "
+            f"(ranges {100 * ra:.1f} / {100 * rb:.1f} % of them), a change of {100 * m['change']:+.1f} %, so the "
+            "median front travel is " + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} % "
+            f"at dx {fmt(a)} m, and this run (dx {fmt(v['this_dx_m'])} m) is {100 * m['this_vs_finest']:+.1f} % "
+            "from the finest median")
+
+
 def markdown_runout_spacing(rep: dict) -> str:
     """The report's paragraph on the SPH front travel against the particle spacing (runout_spacing)."""
     conv = rep.get("runout_spacing")
@@ -650,15 +692,16 @@ def markdown_runout_spacing(rep: dict) -> str:
             f"{law}: {' / '.join(fmt(x['runout_m']) for x in ran)} m at dx "
             f"{' / '.join(fmt(x['dx_m']) for x in ran)} m (wall {' / '.join(fmt(x['wall_time_s'], 3) for x in ran)} s)"
             + (f"; at {', '.join(fmt(x['dx_m']) for x in failed)} m the run failed" if failed else "")
-            + f"; from {fmt(a)} to {fmt(b)} m it moves by {100 * v['finest_pair_change']:+.1f} %, "
-            + (f"within {100 * CONVERGED:g} %, but one run spreads by "
-               + (f"{100 * v['spread']:.0f} %" if v["spread"] is not None else "an unmeasured amount")
-               + " when its particles are moved by 1 um (above), so the pair shows no convergence"
-               if v["within_spread"] else
-               "so it is " + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} %")
-            + f", and this run (dx {fmt(v['this_dx_m'])} m) is {100 * v['this_vs_finest']:+.0f} % from the finest")
+            + f"; from {fmt(a)} to {fmt(b)} m it moves by {100 * v['finest_pair_change']:+.1f} %"
+            + (markdown_medians(v) if v.get("medians") else
+               ", " + (f"within {100 * CONVERGED:g} %, but one run spreads by "
+                       + (f"{100 * v['spread']:.0f} %" if v["spread"] is not None else "an unmeasured amount")
+                       + " when its particles are moved by 1 um (above), so the pair shows no convergence"
+                       if v["within_spread"] else
+                       "so it is " + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} %")
+               + f", and this run (dx {fmt(v['this_dx_m'])} m) is {100 * v['this_vs_finest']:+.0f} % from the finest"))
     return ("How far the SPH front travel is converged in particle spacing (`benchmarks/ruedlingen_sph_runout.py "
-            "--dx`; sph/README.md, \"Bed length\"): " + "; ".join(parts) + ".")
+            "--dx`; sph/README.md, \"Pressure floor\"): " + "; ".join(parts) + ".")
 
 
 def markdown(rep: dict) -> str:
@@ -705,12 +748,12 @@ def markdown(rep: dict) -> str:
                        f"{r['rheology']}: {100 * r['thin_particle_fraction']:.0f} % over "
                        f"{fmt(r['thin_length_m'], 3)} m of the {fmt(r['deposit_length_m'], 3)} m the "
                        f"particles occupy (thickest {fmt(r['deposit_max_thickness_m'], 3)} m)" for r in thin)
-                   + ". Such a sheet has no velocity profile over its depth and carries no pressure: "
+                   + ". Such a sheet has no velocity profile over its depth and carries no SPH pressure: "
                    + ("the bed's Coulomb friction brakes it, not the rheology (sph/README.md, \"Bed friction\")."
                       if rep.get("bed_friction_angle_deg") else
-                      "its basal friction, and so how far the front runs, are set by the discretisation "
-                      "(the spacing, and the wall guard the sheet rests on) more than by the rheology "
-                      "(sph/README.md, \"Density floor\")."), ""]
+                      "a law of I sees there only its pressure floor (by default the weight of half a "
+                      "particle layer, runout.pressure_floor), so its basal friction, and so how far the "
+                      "front runs, hang on the spacing more than the body's do (sph/README.md, \"Pressure floor\")."), ""]
         stops = [r for r in rep["runout"] if r.get("status") == "ok" and r.get("at_stop")]
         if stops:
             md += [f"What was still moving when the SPH run stopped (last frame; faster than "

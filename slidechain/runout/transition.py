@@ -39,7 +39,8 @@ Outputs (into ``runout/``): ``transition.json`` and the folder ``transition/`` (
   ends otherwise.
 - ``case_<rheology>.json`` for each rheology of ``runout.rheologies``: bulk density per
   particle from eq. 16 (rho_b = (1 - kappa) rho_p + kappa S rho_w, grain properties of the
-  failed layer's material), the rheology coefficients (Table 1 law: d_p, rho_p; Bingham eq. 17:
+  failed layer's material), the rheology coefficients (Table 1 law: d_p, rho_p, the pressure
+  floor p_min (PRESSURE_FLOOR below); Bingham eq. 17:
   tau_y, mu_B, M), the viscosity cap, the Navier slip length l_s at the bed, the front
   direction (downslope), and a domain of the section widened by its own width on each side
   (material leaving it is removed and counted by the solver).
@@ -101,7 +102,20 @@ DENSITY_FLOOR = 0.25
 # them feels of it is limited by the rheology's shear between them (sph/README.md, "Bed friction").
 # rheology coefficients that are stresses or densities (scaled with the mass, module docstring)
 SCALED_COEFFS = ("rho_p", "p_min", "mu_max", "mu_B", "tau_y", "mu")
-P_MIN_DEFAULT = 10.0     # the SPH's and the OpenFOAM library's pressure floor (Pa)
+P_MIN_DEFAULT = 10.0     # the solvers' own pressure floor (Pa): interFoam's in the chain (below)
+# CHOICE (PRESSURE_FLOOR, issue 14): the normal stress of the laws of I (saturation_power_law, mu_i)
+# is sigma = max(p, p_min). By default (runout.pressure_floor 0) the SPH's p_min is the weight of
+# half a particle layer of the mass's mean bulk density, rho_b g dx / 2: the hydrostatic pressure
+# at the centre of a particle of the top layer, which the SPH pressure does not carry there (its
+# kernel is truncated at the free surface, and the tension cut-off sets a stretching sheet one or
+# two particles thick to p = 0 although every particle rests on the bed under its own weight). It
+# tends to 0 with the spacing, so the continuum law is kept. With the solvers' 10 Pa instead, the
+# law saw 10 Pa in those particles (I large, mu ~0.3 Pa s at 20 m/s), sheets and lone particles
+# glided for 12 s and the 1 % front of one 0.15 m run spread by 34 % when its particles were moved
+# by 1 um; with the layer floor the spread is ~5 % (sph/README.md, "Pressure floor").
+# interFoam keeps P_MIN_DEFAULT: its cell-centred pressure already holds the weight of the material
+# above a cell's centre (no truncated kernel, no cut-off). runout.pressure_floor > 0 sets p_min
+# (Pa) for both solvers.
 
 
 def lattice(poly: np.ndarray, slip: np.ndarray, dx: float) -> tuple[np.ndarray, float]:
@@ -145,7 +159,14 @@ def sample_S(failed_mass_vtu: Path, pts: np.ndarray) -> np.ndarray:
     return np.clip(vals, 0.0, 1.0)
 
 
-def rheology_coeffs(law: str, runout: dict, grain: dict) -> dict:
+def pressure_floor(runout: dict, rho_b: float, dx: float) -> float:
+    """The SPH's pressure floor p_min (Pa, unscaled) of the laws of I: runout.pressure_floor when
+    > 0, else rho_b g dx / 2 (PRESSURE_FLOOR CHOICE above; rho_b the mass's mean bulk density)."""
+    fixed = float(runout.get("pressure_floor", 0.0) or 0.0)
+    return fixed if fixed > 0 else rho_b * G * dx / 2.0
+
+
+def rheology_coeffs(law: str, runout: dict, grain: dict, p_min: float = P_MIN_DEFAULT) -> dict:
     """The case's rheology_coeffs of one law. runout.viscosity_cap bounds the laws whose viscosity
     has no bound of its own (the Table 1 power law and mu(I): mu -> infinity as I -> 0). The
     bi-viscous Bingham law is bounded by its unyielded branch, M mu_B (eq. 17), and a Newtonian
@@ -155,7 +176,7 @@ def rheology_coeffs(law: str, runout: dict, grain: dict) -> dict:
     cap = float(runout["viscosity_cap"])
     c = {"mu_max": cap}
     if law in ("saturation_power_law", "mu_i"):
-        c.update(d_p=grain["diameter"], rho_p=grain["particle_density"], p_min=P_MIN_DEFAULT)
+        c.update(d_p=grain["diameter"], rho_p=grain["particle_density"], p_min=float(p_min))
     if law == "bingham_biviscous":
         c.update(mu_B=runout["bingham_viscosity"], tau_y=runout["bingham_yield_stress"],
                  M=runout["bingham_M"])
@@ -276,6 +297,9 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
     width = sec["x_right"] - sec["x_left"]
     ys = [p[1] for p in sec["surface"]] + [p[1] for p in sec["layers"][-1]["bottom"]]
     x_lo, x_hi = min(sec["x_left"], float(terrain[:, 0].min())), max(sec["x_right"], float(terrain[:, 0].max()))
+    porosity, rho_p = grain["porosity"], grain["particle_density"]
+    rho_b = bulk_density(S, porosity, rho_p)
+    p_min = pressure_floor(ro, float(rho_b.mean()), dx)
     cases = {}
     for law in ro["rheologies"]:
         case = {
@@ -283,7 +307,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
             "end_time": end_time,
             "particles": "particles.csv",
             "rheology": law,
-            "rheology_coeffs": scale_coeffs(rheology_coeffs(law, ro, grain), scale),
+            "rheology_coeffs": scale_coeffs(rheology_coeffs(law, ro, grain, p_min), scale),
             "density": {"model": "bulk_eq16", "rho_p": grain["particle_density"] * scale,
                         "rho_water": RHO_WATER * scale, "porosity": grain["porosity"]},
             "stop": {"ke_fraction": STOP_KE_FRACTION, "hold_time": STOP_HOLD_TIME, "min_time": 0.0},
@@ -304,8 +328,6 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
         name = f"case_{law}.json"
         (cdir / name).write_text(json.dumps(case, indent=2) + "\n")
         cases[law] = f"{CASE_DIR}/{name}"
-    porosity, rho_p = grain["porosity"], grain["particle_density"]
-    rho_b = bulk_density(S, porosity, rho_p)
     rec = {
         "status": "ok",
         "particles": int(len(pts)),
@@ -321,6 +343,11 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
         "mean_S_failed_mass": failure.get("mean_S"),
         "material": mat_name,
         "bed_friction_angle_deg": float(bed_phi),
+        "mean_bulk_density_kg_m3": float(rho_b.mean()),
+        # the SPH's pressure floor of the laws of I (unscaled; the case holds it times mass_scale)
+        "pressure_floor_Pa": p_min,
+        "pressure_floor_rule": ("runout.pressure_floor" if float(ro.get("pressure_floor", 0.0) or 0.0) > 0
+                                else "rho_b g dx / 2 (half a particle layer)"),
         "front_direction": downslope,
         "cases": cases,
         "particles_file": f"{CASE_DIR}/particles.csv",

@@ -23,7 +23,9 @@ Case (copied from openfoam_case/template, entries set with foamDictionary):
   (stability/failure.json), S = the saturation of the nearest SPH particle (particles.csv),
   carried by the template's scalarTransport function object.
 - slide phase: rho = the particles' mean bulk density of eq. 16 (interFoam has one density per
-  phase; the SPH gives each particle its own), rheology law and coefficients from the SPH case.
+  phase; the SPH gives each particle its own), rheology law and coefficients from the SPH case,
+  except the pressure floor of the laws of I: the library's 10 Pa, not the SPH's layer weight
+  (transition.py, PRESSURE_FLOOR), unless runout.pressure_floor sets one for both.
 - Run to runout.interfoam_end_time when set (transition.json ``interfoam_end_time_s``: the
   sliding phase only), else to the SPH case's end time (adaptive time step, maxCo 0.5), fields
   written 20 times.
@@ -59,7 +61,7 @@ from slidechain.runout.interfoam import io as foam_io
 from slidechain.core.tools import apply_env
 from slidechain.core.geometry import inside_polygon
 from slidechain.core.physics import bulk_density
-from slidechain.runout.transition import SCALED_COEFFS
+from slidechain.runout.transition import P_MIN_DEFAULT, SCALED_COEFFS
 
 WRITES = 20               # field writes over the run
 VOLUME_TOLERANCE = 1e-2   # mass-balance error (final + out - initial) / initial that counts as a breach
@@ -165,6 +167,11 @@ def prepare(transition: Path, rheology: str, outdir: Path, scene_path: Path,
     end = float(rec.get("interfoam_end_time_s") or spec["end_time"])
     coeffs = {f"slide/slidechainRheologyCoeffs/{k}": repr(float(v) / scale if k in SCALED_COEFFS else float(v))
               for k, v in spec["rheology_coeffs"].items()}
+    if "p_min" in spec["rheology_coeffs"]:
+        # the SPH's layer floor does not carry over: a cell-centred pressure holds the weight above
+        # the cell's centre (transition.py, PRESSURE_FLOOR); runout.pressure_floor > 0 is for both
+        fixed = float(scene["runout"].get("pressure_floor", 0.0) or 0.0)
+        coeffs["slide/slidechainRheologyCoeffs/p_min"] = repr(fixed if fixed > 0 else P_MIN_DEFAULT)
     settings = {
         "system/controlDict": {"endTime": repr(end), "writeInterval": repr(end / WRITES),
                                "maxDeltaT": "1e-3"},
