@@ -112,7 +112,8 @@ P_MIN_DEFAULT = 10.0     # the solvers' own pressure floor (Pa): interFoam's in 
 # tends to 0 with the spacing, so the continuum law is kept. With the solvers' 10 Pa instead, the
 # law saw 10 Pa in those particles (I large, mu ~0.3 Pa s at 20 m/s), sheets and lone particles
 # glided for 12 s and the 1 % front of one 0.15 m run spread by 34 % when its particles were moved
-# by 1 um; with the layer floor the spread is ~5 % (sph/README.md, "Pressure floor").
+# by 1 um; with the layer floor four such runs spread by 13 % at 0.15 m and 3.1 % at 0.1 m, where the
+# median front is within 1.3 % of the one at 0.075 m (sph/README.md, "Pressure floor").
 # interFoam keeps P_MIN_DEFAULT: its cell-centred pressure already holds the weight of the material
 # above a cell's centre (no truncated kernel, no cut-off). runout.pressure_floor > 0 sets p_min
 # (Pa) for both solvers.
