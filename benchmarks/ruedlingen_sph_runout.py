@@ -125,8 +125,8 @@ def main(argv: list[str]) -> int:
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
            "end_time_cap_s": scene["runout"]["end_time"], "density_floor": transition.DENSITY_FLOOR,
            "stop_ke_fraction": transition.STOP_KE_FRACTION,
-           "pressure_floor": (f"{scene['runout']['pressure_floor']:g} Pa"
-                              if float(scene["runout"].get("pressure_floor", 0.0) or 0.0) > 0
+           "pressure_floor": (f"{transition.fixed_pressure_floor(scene['runout']):g} Pa"
+                              if transition.fixed_pressure_floor(scene["runout"])
                               else "rho_b g dx / 2 (the weight of half a particle layer)"),
            "bed_friction_angle_deg": scene["runout"].get("bed_friction_angle", 0.0),
            "rows": rows}

@@ -207,7 +207,7 @@ def test_transition_sets_the_pressure_floor_the_scene_asks_for(runout, tmp_path)
     eq. 16 (computed here from particles.csv with the silt's default grain: rho_p 2650, kappa
     0.4), times mass_scale like every stress of the case (transition.py, PRESSURE_FLOOR), to 1e-8
     (particles.csv holds S to 1e-6, the transition used it unrounded); > 0: that value (times
-    mass_scale, to 1e-12); Bingham has none."""
+    mass_scale, to 1e-12) in the SPH and in interFoam; Bingham has none."""
     from slidechain.runout import transition
 
     scene, d, rec, _ = runout
@@ -224,6 +224,9 @@ def test_transition_sets_the_pressure_floor_the_scene_asks_for(runout, tmp_path)
     fixed["runout"]["rheologies"] = ["saturation_power_law", "mu_i"]
     rec25 = transition.build(fixed, d / "stability", tmp_path / "runout")
     assert rec25["pressure_floor_Pa"] == 25.0
+    # interFoam: 10 Pa by default (test_interfoam_keeps_its_own_pressure_floor), the fixed value else
+    assert transition.interfoam_pressure_floor(fixed["runout"]) == 25.0
+    assert transition.interfoam_pressure_floor(scene["runout"]) == transition.P_MIN_DEFAULT
     for law in fixed["runout"]["rheologies"]:
         case = json.loads((tmp_path / "runout" / rec25["cases"][law]).read_text())
         assert case["rheology_coeffs"]["p_min"] == pytest.approx(25.0 * rec25["mass_scale"], rel=1e-12)

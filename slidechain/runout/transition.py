@@ -160,11 +160,20 @@ def sample_S(failed_mass_vtu: Path, pts: np.ndarray) -> np.ndarray:
     return np.clip(vals, 0.0, 1.0)
 
 
+def fixed_pressure_floor(runout: dict) -> float:
+    """runout.pressure_floor (Pa): > 0 a floor for both solvers, 0 the PRESSURE_FLOOR rule."""
+    return float(runout.get("pressure_floor", 0.0) or 0.0)
+
+
 def pressure_floor(runout: dict, rho_b: float, dx: float) -> float:
     """The SPH's pressure floor p_min (Pa, unscaled) of the laws of I: runout.pressure_floor when
     > 0, else rho_b g dx / 2 (PRESSURE_FLOOR CHOICE above; rho_b the mass's mean bulk density)."""
-    fixed = float(runout.get("pressure_floor", 0.0) or 0.0)
-    return fixed if fixed > 0 else rho_b * G * dx / 2.0
+    return fixed_pressure_floor(runout) or rho_b * G * dx / 2.0
+
+
+def interfoam_pressure_floor(runout: dict) -> float:
+    """interFoam's pressure floor (Pa): runout.pressure_floor when > 0, else P_MIN_DEFAULT."""
+    return fixed_pressure_floor(runout) or P_MIN_DEFAULT
 
 
 def rheology_coeffs(law: str, runout: dict, grain: dict, p_min: float = P_MIN_DEFAULT) -> dict:
@@ -347,7 +356,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
         "mean_bulk_density_kg_m3": float(rho_b.mean()),
         # the SPH's pressure floor of the laws of I (unscaled; the case holds it times mass_scale)
         "pressure_floor_Pa": p_min,
-        "pressure_floor_rule": ("runout.pressure_floor" if float(ro.get("pressure_floor", 0.0) or 0.0) > 0
+        "pressure_floor_rule": ("runout.pressure_floor" if fixed_pressure_floor(ro)
                                 else "rho_b g dx / 2 (half a particle layer)"),
         "front_direction": downslope,
         "cases": cases,

@@ -61,7 +61,7 @@ from slidechain.runout.interfoam import io as foam_io
 from slidechain.core.tools import apply_env
 from slidechain.core.geometry import inside_polygon
 from slidechain.core.physics import bulk_density
-from slidechain.runout.transition import P_MIN_DEFAULT, SCALED_COEFFS
+from slidechain.runout.transition import SCALED_COEFFS, interfoam_pressure_floor
 
 WRITES = 20               # field writes over the run
 VOLUME_TOLERANCE = 1e-2   # mass-balance error (final + out - initial) / initial that counts as a breach
@@ -170,8 +170,7 @@ def prepare(transition: Path, rheology: str, outdir: Path, scene_path: Path,
     if "p_min" in spec["rheology_coeffs"]:
         # the SPH's layer floor does not carry over: a cell-centred pressure holds the weight above
         # the cell's centre (transition.py, PRESSURE_FLOOR); runout.pressure_floor > 0 is for both
-        fixed = float(scene["runout"].get("pressure_floor", 0.0) or 0.0)
-        coeffs["slide/slidechainRheologyCoeffs/p_min"] = repr(fixed if fixed > 0 else P_MIN_DEFAULT)
+        coeffs["slide/slidechainRheologyCoeffs/p_min"] = repr(interfoam_pressure_floor(scene["runout"]))
     settings = {
         "system/controlDict": {"endTime": repr(end), "writeInterval": repr(end / WRITES),
                                "maxDeltaT": "1e-3"},
