@@ -7,10 +7,12 @@ steps, wall time, the volume balance and the differences to the SPH run (0.05 m 
 compare_runout reports: kinetic energy per unit mass at the end, centroid travel, KE(t) RMS.
 Writes benchmarks/results/interfoam_runout_resolution.{csv,json}.
 
-Usage: python benchmarks/interfoam_runout_resolution.py [--scene NAME] [h ...]
+Usage: python benchmarks/interfoam_runout_resolution.py [--face-viscosity harmonic] [--scene NAME] [h ...]
        (default: the wet test slope, h 0.1 0.05 0.025; with --scene, the failed mass of
        results/NAME (e.g. ruedlingen after `make run`), its interFoam end time, written to
-       benchmarks/results/interfoam_runout_resolution_NAME.{csv,json})
+       benchmarks/results/interfoam_runout_resolution_NAME.{csv,json}; with --face-viscosity F,
+       the momentum laplacian's face viscosity is F (run.FACE_VISCOSITY; linear by default) and
+       the file's name is ..._F_NAME)
 """
 from __future__ import annotations
 
@@ -35,6 +37,11 @@ LAW = "saturation_power_law"
 
 def main(argv: list[str]) -> int:
     name, stem = "wet_slope", "interfoam_runout_resolution"
+    if "--face-viscosity" in argv:   # the momentum laplacian's face viscosity (run.FACE_VISCOSITY)
+        k = argv.index("--face-viscosity")
+        run_interfoam.FACE_VISCOSITY = argv[k + 1]
+        stem += f"_{argv[k + 1]}"
+        argv = argv[:k] + argv[k + 2:]
     if "--scene" in argv:
         k = argv.index("--scene")
         name = argv[k + 1]

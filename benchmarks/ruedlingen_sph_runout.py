@@ -25,7 +25,9 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        With --perturb N: N runs per rheology, run k with every particle moved by +-1 um in x and
        in y (signs drawn with seed k; run 0 unperturbed; 1 um is the last digit particles.csv
        holds), written to benchmarks/results/ruedlingen_sph_perturb.json with the median, min
-       and max per rheology: the spread a run carries whatever its resolution.
+       and max per rheology: the spread a run carries whatever its resolution. Put it before
+       --cap (--perturb N --cap A B ... --dx D: N runs at each cap, the file's name ending in
+       _dxD, the spread per cap under "spread_by_value").
        With --floor F (before any of the above): the transition's density floor is F instead of
        transition.DENSITY_FLOOR, and the output file's name ends in _floorF (issue 14: which floor
        lets the finer spacings run, and what it does to the runout).
@@ -38,6 +40,11 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        With --stop-fraction F (before any of the above): the run stops when its kinetic energy
        stays below F of its peak for the hold time, instead of transition.STOP_KE_FRACTION, and
        the output file's name ends in _stopF (issue 14: how much of the mass still moves at the stop).
+       With --viscosity-cap C (before any of the above): runout.viscosity_cap is C (Pa s) for
+       every run, e.g. a spacing study at another cap, and the output file's name ends in _capC.
+       With --viscosity-mean MEAN (before any of the above): the SPH's pair viscosity is MEAN
+       (arithmetic, the default mu_i + mu_j, or harmonic; transition.VISCOSITY_MEAN), and the output
+       file's name ends in _MEAN.
        With --bed-friction DEG (before any of the above): runout.bed_friction_angle is DEG (a
        Coulomb bed; the scene's 0 is the Navier slip bed), and the output file's name ends in _bedDEG.
 """
@@ -77,27 +84,25 @@ def main(argv: list[str]) -> int:
     key, values, out = "particle_spacing", [float(scene["runout"]["particle_spacing"])], OUT
     perturb = 0
     floor = ""
-    if "--floor" in argv:
-        k = argv.index("--floor")
-        transition.DENSITY_FLOOR = float(argv[k + 1])
-        floor = f"_floor{argv[k + 1]}"
-        argv = argv[:k] + argv[k + 2:]
-    if "--pressure-floor" in argv:
-        k = argv.index("--pressure-floor")
-        scene["runout"]["pressure_floor"] = float(argv[k + 1])
-        floor += f"_pfloor{argv[k + 1]}"
-        argv = argv[:k] + argv[k + 2:]
-    if "--stop-fraction" in argv:
-        k = argv.index("--stop-fraction")
-        transition.STOP_KE_FRACTION = float(argv[k + 1])
-        scene["runout"]["end_time"] = 2 * END_TIME   # a stricter stop comes later
-        floor += f"_stop{argv[k + 1]}"
-        argv = argv[:k] + argv[k + 2:]
-    if "--bed-friction" in argv:
-        k = argv.index("--bed-friction")
-        scene["runout"]["bed_friction_angle"] = float(argv[k + 1])
-        floor += f"_bed{argv[k + 1]}"
-        argv = argv[:k] + argv[k + 2:]
+    ro = scene["runout"]
+
+    def stop_fraction(v: str) -> None:
+        transition.STOP_KE_FRACTION = float(v)
+        ro["end_time"] = 2 * END_TIME   # a stricter stop comes later
+    # the options that change every run (before the study's own flag), in the order of the suffixes
+    # they add to the output file's name
+    options = (("--floor", "_floor", lambda v: setattr(transition, "DENSITY_FLOOR", float(v))),
+               ("--pressure-floor", "_pfloor", lambda v: ro.update(pressure_floor=float(v))),
+               ("--stop-fraction", "_stop", stop_fraction),
+               ("--viscosity-cap", "_cap", lambda v: ro.update(viscosity_cap=float(v))),
+               ("--viscosity-mean", "_", lambda v: setattr(transition, "VISCOSITY_MEAN", v)),
+               ("--bed-friction", "_bed", lambda v: ro.update(bed_friction_angle=float(v))))
+    for flag, suffix, apply in options:
+        if flag in argv:
+            k = argv.index(flag)
+            apply(argv[k + 1])
+            floor += suffix + argv[k + 1]
+            argv = argv[:k] + argv[k + 2:]
     for flag, name, stem in (("--dx", "particle_spacing", "spacing"), ("--cap", "viscosity_cap", "cap"),
                              ("--perturb", "perturbation", "perturb")):
         if flag in argv:
@@ -113,10 +118,11 @@ def main(argv: list[str]) -> int:
             out = OUT.with_name(f"ruedlingen_sph_{stem}.json")
     out = out.with_name(out.stem + floor + ".json")
     laws = argv or list(scene["runout"]["rheologies"])
-    rows = []
+    rows, by_value = [], {}
     for v in values:
         for seed in range(max(perturb, 1)):
-            rows += study(scene, key, v, laws, seed)
+            by_value.setdefault(v, []).extend(study(scene, key, v, laws, seed))
+        rows += by_value[v]
     doc = {"what": "SPH runout of the Ruedlingen failed mass, per rheology"
                    + (f" and runout.{key}" if len(values) > 1 else "")
                    + (f", {perturb} runs each with the particles moved by +-1 um" if perturb else ""),
@@ -124,18 +130,24 @@ def main(argv: list[str]) -> int:
            "scene": scene["scene"]["name"],
            "machine": platform.node(), "date": time.strftime("%Y-%m-%d"), "load_1min": os.getloadavg()[0],
            "end_time_cap_s": scene["runout"]["end_time"], "density_floor": transition.DENSITY_FLOOR,
-           "stop_ke_fraction": transition.STOP_KE_FRACTION,
+           "stop_ke_fraction": transition.STOP_KE_FRACTION, "viscosity_mean": transition.VISCOSITY_MEAN,
            "pressure_floor": (f"{transition.fixed_pressure_floor(scene['runout']):g} Pa"
                               if transition.fixed_pressure_floor(scene["runout"])
                               else "rho_b g dx / 2 (the weight of half a particle layer)"),
            "bed_friction_angle_deg": scene["runout"].get("bed_friction_angle", 0.0),
            "rows": rows}
     if perturb:
+        # one spread per law; with several values of the key (e.g. --perturb N --cap A B), one per
+        # value too, under "spread_by_value" (runout.<key> = value)
         doc["spread"] = spread(rows)
-        for law, sp in doc["spread"].items():
-            print(f"{law}: {sp['failed_runs']} run(s) blew up; " + ", ".join(
-                f"{k} median {v['median']:.4g} [{v['min']:.4g}, {v['max']:.4g}] ({100 * v['range_over_median']:.1f} %)"
-                for k, v in sp.items() if k != "failed_runs"))
+        if len(values) > 1:
+            doc["spread_by_value"] = {f"{v:g}": spread(r) for v, r in by_value.items()}
+        for label, sp_all in ([("", doc["spread"])] if len(values) == 1 else
+                              [(f"{key} {v}: ", sp) for v, sp in doc["spread_by_value"].items()]):
+            for law, sp in sp_all.items():
+                print(f"{label}{law}: {sp['failed_runs']} run(s) blew up; " + ", ".join(
+                    f"{k} median {v['median']:.4g} [{v['min']:.4g}, {v['max']:.4g}] ({100 * v['range_over_median']:.1f} %)"
+                    for k, v in sp.items() if k != "failed_runs"))
     out.write_text(json.dumps(doc, indent=2) + "\n")
     print(f"wrote {out}")
     return 0

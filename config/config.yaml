@@ -173,12 +173,15 @@ runout:
   particle_spacing: 0.1
   end_time: 40.0
   # CHOICE (not converged, issue 14): the power law's viscosity cap stays at the schema's
-  # 1e3 Pa s, at which the spacing and perturbation studies were made. At 0.1 m with the layer
-  # pressure floor, caps of 1e3 / 1e4 / 1e5 / 1e6 / 1e7 Pa s give a 1 % front of 118.3 / 123.0 /
-  # 106.7 / 108.0 / 117.8 m (within +-7 %, no trend) and a peak kinetic energy of 3.01 / 2.72 /
-  # 2.16 / 2.58 / 2.66 MJ/m (benchmarks/results/ruedlingen_sph_cap_dx0.1.json; sph/README.md
-  # "Pressure floor"). The cap does not clip the Bingham law, whose own bound is M mu_B = 1e4 Pa s
-  # (eq. 17).
+  # 1e3 Pa s, at which the spacing and perturbation studies were made. At 0.1 m the medians of four
+  # runs with the particles moved by 1 um give a 1 % front of 120.6 / 120.0 / 102.2 / 120.5 m and a
+  # peak kinetic energy of 3.02 / 2.74 / 2.18 / 2.56 MJ/m at caps of 1e3 / 1e4 / 1e5 / 1e6 Pa s
+  # (benchmarks/results/ruedlingen_sph_perturb_cap_dx0.1.json; the report prints them). The cause
+  # is the SPH's pair viscosity mu_i + mu_j at the edge of a plug at the cap; with the harmonic pair
+  # (slidechain-sph viscosity_mean harmonic; transition.VISCOSITY_MEAN, not shipped until the
+  # spacing studies are rerun with it) the answer stops moving from 1e5 Pa s (sph/README.md, "The
+  # viscosity cap of the power law"). The cap does not clip the Bingham law, whose own bound is
+  # M mu_B = 1e4 Pa s (eq. 17).
   viscosity_cap: 1.0e+3
   # CHOICE (issue 14, the schema's default written out): the pressure floor of the laws of I in
   # the SPH is the weight of half a particle layer, rho_b g dx / 2 (906 Pa at 0.1 m); interFoam keeps
@@ -190,12 +193,13 @@ runout:
   # 0.1 / 0.075 m, saturation law), but does not converge in spacing either (sph/README.md, "Bed
   # friction"; benchmarks/results/ruedlingen_sph_spacing_bed32.json).
   bed_friction_angle: 0.0
-  # CHOICE (run time): interFoam, cells 0.5 m (0.3 m took 94 s of wall time per simulated 1.7 s
-  # on the 2-core machine, 2026-12-16), cross-checks the sliding phase only, the first 3 s (the
-  # mass reaches the foot of the slope at ~2.5 s); its mesh covers the section, not the bench
-  # the SPH extends. Not converged (issue 14): 0.35 / 0.25 / 0.18 / 0.125 m cells raise the KE
-  # at 3 s by 6 / 21 / 36 / 48 % (the last two 233 / 534 s of wall time); the centroid travel
-  # closes in on the SPH's (-19 % at 0.5 m, -2.9 % at 0.125 m), in
-  # benchmarks/results/interfoam_runout_resolution_ruedlingen.json.
+  # CHOICE (run time): interFoam, cells 0.5 m (31 s per law), cross-checks the sliding phase only,
+  # the first 3 s (the mass reaches the foot of the slope at ~2.5 s); its mesh covers the section,
+  # not the bench the SPH extends. Converged only at finer cells (issue 14): 0.5 / 0.25 / 0.18 /
+  # 0.125 / 0.09 m give a kinetic energy at 3 s of 2.23 / 2.70 / 3.02 / 3.29 / 3.38 MJ/m and a
+  # centroid travel of 13.6 / 15.2 / 15.9 / 16.3 / 16.5 m (the last halving: +2.6 % and +0.7 %,
+  # the front -1.8 %), at 23 / 105 / 191 / 445 / 1059 s of wall time per law
+  # (benchmarks/results/interfoam_runout_resolution_ruedlingen.json; the report prints them): the
+  # shipped 0.5 m is 34 % below the finest in kinetic energy and 17 % in centroid travel.
   interfoam_cell_size: 0.5
   interfoam_end_time: 3.0

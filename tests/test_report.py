@@ -310,6 +310,85 @@ def test_runout_spacing_judges_the_medians_where_both_finest_spacings_were_pertu
     assert "the medians" not in rp.markdown_runout_spacing({"runout_spacing": {law: got}})
 
 
+def test_runout_cap_compares_the_medians_at_other_caps_for_the_same_mass(tmp_path):
+    """The median front travel at this run's viscosity cap (the perturbation study whose
+    unperturbed run is this run) beside the medians at other caps of the same mass (scene,
+    spacing, particles, pressure floor): largest change by hand max(|119.0 - 120.6|, |123.5 -
+    120.6|) / 120.6 = 2.40 %, not converged within 2 %; with 1e5 at 121.0 instead it is
+    |119.0 - 120.6| / 120.6 = 1.33 %, converged. Rows of another pressure floor are not used,
+    and a cap study of another spacing (no file for it) or of another scene gives nothing."""
+    law = "saturation_power_law"
+    mass = {"rheology": law, "dx_m": 0.1, "particles": 2411, "p_min_Pa": 906.0, "stop_reason": "ke_below_fraction"}
+
+    def spread(median: float, lo: float, hi: float) -> dict:
+        return {law: {"failed_runs": 0, "runout_m": {"median": median, "min": lo, "max": hi, "runs": 4,
+                                                     "range_over_median": (hi - lo) / median},
+                      "peak_ke_J_per_m": {"median": 3.0e6}}}
+    (tmp_path / rp.PERTURB_FILE).write_text(json.dumps({
+        "scene": "ruedlingen", "spread": spread(120.6, 118.3, 122.1),
+        "rows": [{**mass, "perturbation_seed": 0, "viscosity_cap_Pa_s": 1e3, "runout_m": 118.3}]}))
+
+    def caps(m5: float) -> dict:
+        rows = [{**mass, "perturbation_seed": k, "viscosity_cap_Pa_s": cap, "runout_m": 120.0}
+                for cap in (1e4, 1e5) for k in range(4)]
+        rows.append({**mass, "p_min_Pa": 10.0, "viscosity_cap_Pa_s": 1e6, "runout_m": 150.0})
+        return {"scene": "ruedlingen", "rows": rows,
+                "spread_by_value": {"10000": spread(119.0, 113.4, 123.0), "100000": spread(m5, 110.0, 125.0),
+                                    "1e+06": spread(150.0, 150.0, 150.0)}}
+    f = tmp_path / "ruedlingen_sph_perturb_cap_dx0.1.json"
+    f.write_text(json.dumps(caps(123.5)))
+    run = {"solver": "SPH", "status": "ok", "rheology": law, "front_travel_m": 118.3}
+    rep = {"scene": "ruedlingen", "runout": [run, {**run, "solver": "interFoam"}]}
+    got = rp.runout_cap(rep, tmp_path)[law]
+    assert [x["cap_Pa_s"] for x in got["rows"]] == [1e3, 1e4, 1e5]
+    assert [x["median_m"] for x in got["rows"]] == [120.6, 119.0, 123.5]
+    assert got["largest_change"] == pytest.approx((123.5 - 120.6) / 120.6, rel=1e-12)
+    assert got["converged"] is False
+    md = rp.markdown_runout_cap({"runout_cap": {law: got}})
+    assert "medians of 4 / 4 / 4 runs moved by 1 um 120.6 / 119 / 123.5 m" in md
+    assert "at caps 1e+03 / 1e+04 / 1e+05 Pa s" in md and "so the median front travel is not converged" in md
+    f.write_text(json.dumps(caps(121.0)))
+    got = rp.runout_cap(rep, tmp_path)[law]
+    assert got["largest_change"] == pytest.approx((120.6 - 119.0) / 120.6, rel=1e-12) and got["converged"] is True
+    assert "is converged within 2 % in the cap" in rp.markdown_runout_cap({"runout_cap": {law: got}})
+    assert rp.runout_cap({**rep, "scene": "park"}, tmp_path) is None
+    assert rp.runout_cap({**rep, "runout": [{**run, "front_travel_m": 118.4}]}, tmp_path) is None
+    f.rename(tmp_path / "ruedlingen_sph_perturb_cap_dx0.15.json")
+    assert rp.runout_cap(rep, tmp_path) is None
+
+
+def test_interfoam_resolution_is_quoted_for_its_run_with_the_changes_between_the_finest_cells(tmp_path):
+    """The stored cell-size study of the interFoam cross-check is quoted for the interFoam run it
+    contains (the same kinetic energy at the end, to 1e-9 of it), with the changes between the two
+    finest cells computed here by hand: KE (3.375 - 3.288) / 3.375 = +2.58 % (not within 2 %),
+    centroid (16.45 - 16.33) / 16.45 = +0.73 %, front (18.18 - 18.5) / 18.18 = -1.76 % (both
+    within 2 %); this run (0.5 m) is (2.23 - 3.375) / 3.375 = -33.9 % in KE from the finest. Another
+    interFoam run (other KE) or a missing study give nothing."""
+    law = "saturation_power_law"
+    rows = [{"cell_size_m": h, "cells": n, "wall_time_s": w, "final_ke": ke, "centroid_travel_m": c, "runout_m": f,
+             "final_specific_ke_difference": dk, "centroid_travel_difference": dc, "t_end_s": 3.0}
+            for h, n, w, ke, c, f, dk, dc in ((0.5, 3049, 23.0, 2.23e6, 13.64, 17.5, -0.229, -0.154),
+                                              (0.09, 83391, 1059.0, 3.375e6, 16.45, 18.18, 0.193, 0.021),
+                                              (0.125, 43750, 445.0, 3.288e6, 16.33, 18.5, 0.16, 0.013))]
+    (tmp_path / "interfoam_runout_resolution_ruedlingen.json").write_text(json.dumps({"rheology": law, "rows": rows}))
+    run = {"solver": "interFoam", "status": "ok", "rheology": law, "final_ke_J_per_m": 2.23e6}
+    rep = {"scene": "ruedlingen", "runout": [{**run, "solver": "SPH", "final_ke_J_per_m": 9.0}, run]}
+    got = rp.interfoam_resolution(rep, tmp_path)
+    assert got["this_cell_m"] == 0.5 and got["finest_pair_cell_m"] == [0.125, 0.09]
+    ch = got["finest_pair_change"]
+    assert ch["ke"] == pytest.approx((3.375 - 3.288) / 3.375, rel=1e-12)
+    assert ch["centroid"] == pytest.approx((16.45 - 16.33) / 16.45, rel=1e-12)
+    assert ch["front"] == pytest.approx((18.18 - 18.5) / 18.18, rel=1e-12)
+    assert got["converged"] is True and got["ke_converged"] is False
+    assert got["this_vs_finest"]["ke"] == pytest.approx((2.23 - 3.375) / 3.375, rel=1e-12)
+    assert got["finest_vs_sph"] == {"specific_ke": 0.193, "centroid": 0.021}
+    md = rp.markdown_interfoam_resolution({"interfoam_resolution": got})
+    assert "from 0.125 to 0.09 m the kinetic energy moves by +2.6 %, the centroid travel by +0.7 % and the front by -1.8 %" in md
+    assert "the centroid and the front are converged within 2 %, the kinetic energy not" in md
+    assert rp.interfoam_resolution({**rep, "runout": [{**run, "final_ke_J_per_m": 2.2301e6}]}, tmp_path) is None
+    assert rp.interfoam_resolution({**rep, "scene": "park"}, tmp_path) is None
+
+
 def test_report_says_how_much_of_the_sph_deposit_is_a_thin_sheet(wet_report):
     """The thin-sheet share of the report against the final SPH frame, binned here independently
     (bins of dx in x; a bin's thickness is its highest minus its lowest particle plus dx, as the

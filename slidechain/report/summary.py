@@ -345,9 +345,12 @@ CONVERGED = 0.02       # issue 14: a front travel that moves by less between the
 # the perturbation studies at spacings other than the scene's (benchmarks/ruedlingen_sph_runout.py
 # --perturb N --dx D, renamed to ..._dx<D>.json): the median front travel at the finest spacings
 PERTURB_DX_FILES = ("ruedlingen_sph_perturb_dx0.075.json", "ruedlingen_sph_perturb_dx0.15.json")
+# the perturbation study at other viscosity caps of the power law (--perturb N --cap A B ... --dx D,
+# renamed to ..._cap_dx<D>.json): the median front travel against runout.viscosity_cap
+CAP_FILES = ("ruedlingen_sph_perturb_cap_dx0.1.json",)
 VERIFICATION_FILES = ("sph_column_collapse.json", "sph_column_collapse.png",
                       "sph_granular_collapse.json", "sph_granular_collapse.png", PERTURB_FILE, SPACING_FILE,
-                      *PERTURB_DX_FILES)
+                      *PERTURB_DX_FILES, *CAP_FILES)
 
 
 def sph_verification(report: Path, src: Path = VERIFICATION) -> dict | None:
@@ -378,6 +381,23 @@ def sph_verification(report: Path, src: Path = VERIFICATION) -> dict | None:
             "figures": [f"verification_{n}" for n in ("sph_column_collapse.png", "sph_granular_collapse.png")]}
 
 
+def _scene_study(src: Path, name: str, scene: str) -> dict | None:
+    """A stored study of benchmarks/results, if it is of this scene."""
+    d = _read_json(src / name)
+    return d if d is not None and d.get("scene") == scene else None
+
+
+def _sph_runs(rep: dict) -> list[dict]:
+    """The SPH runs of the report that ran."""
+    return [r for r in rep.get("runout", []) if r.get("solver") == "SPH" and r.get("status") == "ok"]
+
+
+def _unperturbed(d: dict, law: str) -> dict | None:
+    """A perturbation study's unperturbed run (seed 0) of ``law``, unless it failed."""
+    return next((x for x in d.get("rows", []) if x.get("rheology") == law and x.get("perturbation_seed") == 0
+                 and x.get("stop_reason") != "failed"), None)
+
+
 def runout_spread(rep: dict, src: Path = VERIFICATION) -> dict | None:
     """The spread of the SPH front travel of this failed mass when every particle is moved by
     +-1 um (benchmarks/ruedlingen_sph_perturb.json, sph/README.md "Sensitivity to the last
@@ -404,13 +424,12 @@ def perturbed_median(src: Path, scene_name: str, law: str, row: dict) -> dict | 
     run of ``law`` is that row (the same front travel to 1e-6 m): PERTURB_FILE (the scene's
     spacing) or ruedlingen_sph_perturb_dx<D>.json. None where no study matches."""
     for name in (PERTURB_FILE, f"ruedlingen_sph_perturb_dx{row['dx_m']:g}.json"):
-        d = _read_json(src / name)
-        if d is None or d.get("scene") != scene_name:
+        d = _scene_study(src, name, scene_name)
+        if d is None:
             continue
-        base = [x for x in d.get("rows", []) if x.get("rheology") == law and x.get("perturbation_seed") == 0
-                and x.get("stop_reason") != "failed"]
+        base = _unperturbed(d, law)
         v = d.get("spread", {}).get(law, {}).get("runout_m")
-        if base and v and abs(base[0]["runout_m"] - row["runout_m"]) <= 1e-6:
+        if base and v and abs(base["runout_m"] - row["runout_m"]) <= 1e-6:
             return {"file": name, **v}
     return None
 
@@ -428,13 +447,11 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
     spread is not. Where both finest spacings have a perturbation study (perturbed_median), the
     answer is the medians': "medians" gives them, their runs and ranges, and their change, and
     converged is that change below CONVERGED (a single run's spread is then quoted beside it)."""
-    d = _read_json(src / SPACING_FILE)
-    if d is None or d.get("scene") != rep["scene"]:
+    d = _scene_study(src, SPACING_FILE, rep["scene"])
+    if d is None:
         return None
     out = {}
-    for r in rep.get("runout", []):
-        if r.get("solver") != "SPH" or r.get("status") != "ok":
-            continue
+    for r in _sph_runs(rep):
         rows = sorted((x for x in d.get("rows", []) if x.get("rheology") == r["rheology"]), key=lambda x: -x["dx_m"])
         ok = [x for x in rows if x.get("stop_reason") != "failed"]
         this = [x for x in ok if abs(x["runout_m"] - r["front_travel_m"]) <= 1e-6]
@@ -463,6 +480,96 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
             "within_spread": False if med else (small and (sp is None or sp >= CONVERGED)),
             "this_vs_finest": (r["front_travel_m"] - b["runout_m"]) / b["runout_m"], "command": d.get("command")}
     return out or None
+
+
+def runout_cap(rep: dict, src: Path = VERIFICATION) -> dict | None:
+    """The SPH front travel of this failed mass against the viscosity cap of its law, per
+    rheology: the median over the perturbed runs at this run's cap (PERTURB_FILE, whose
+    unperturbed run is this run, to 1e-6 m) beside the medians at other caps from
+    ruedlingen_sph_perturb_cap_dx<D>.json (D this run's spacing; only rows of the same mass:
+    scene, spacing, particle count and pressure floor). Gives per cap (ascending) the median,
+    range and runs of the front travel and the median peak KE; "largest_change" is the largest
+    |median(cap) - median(this cap)| / median(this cap) over the other caps, and converged is
+    that below CONVERGED: raising (or lowering) the cap moves the median front travel by less."""
+    d = _scene_study(src, PERTURB_FILE, rep["scene"])
+    if d is None:
+        return None
+    out = {}
+    for r in _sph_runs(rep):
+        law = r["rheology"]
+        b = _unperturbed(d, law)
+        sp = d.get("spread", {}).get(law, {})
+        if not b or "runout_m" not in sp or abs(b["runout_m"] - r["front_travel_m"]) > 1e-6:
+            continue
+        c = _scene_study(src, f"ruedlingen_sph_perturb_cap_dx{b['dx_m']:g}.json", rep["scene"])
+        if c is None:
+            continue
+        same = [x for x in c.get("rows", []) if x.get("rheology") == law and x.get("dx_m") == b["dx_m"]
+                and x.get("particles") == b.get("particles") and x.get("p_min_Pa") == b.get("p_min_Pa")]
+        caps = sorted({x["viscosity_cap_Pa_s"] for x in same} - {b["viscosity_cap_Pa_s"]})
+        rows = [{"cap_Pa_s": b["viscosity_cap_Pa_s"], "this_run": True, **_cap_row(sp)}]
+        for cap in caps:
+            v = c.get("spread_by_value", {}).get(f"{cap:g}", {}).get(law, {})
+            if "runout_m" in v:
+                rows.append({"cap_Pa_s": cap, "this_run": False, **_cap_row(v)})
+        if len(rows) < 2:
+            continue
+        rows.sort(key=lambda x: x["cap_Pa_s"])
+        m0 = rows[[x["this_run"] for x in rows].index(True)]["median_m"]
+        big = max((abs(x["median_m"] - m0) / m0 for x in rows if not x["this_run"]))
+        out[law] = {"rows": rows, "cap_Pa_s": b["viscosity_cap_Pa_s"], "dx_m": b["dx_m"],
+                    "largest_change": big, "converged": big < CONVERGED, "command": c.get("command")}
+    return out or None
+
+
+def interfoam_resolution(rep: dict, src: Path = VERIFICATION) -> dict | None:
+    """The interFoam cross-check of this failed mass against its cell size (the stored study
+    benchmarks/interfoam_runout_resolution_<scene>.json, openfoam_case/README.md): quoted only
+    where one of its rows is this run (the same kinetic energy at the end, to 1e-9 of it). Gives
+    the rows (cell size, cells, wall time, KE at the end, centroid travel, front travel, the
+    differences to the SPH run), the changes of the KE, the centroid travel and the front travel
+    between the two finest cell sizes, converged (the centroid and the front within CONVERGED)
+    and ke_converged (the KE within it), and how far this run is from the finest."""
+    d = _read_json(src / f"interfoam_runout_resolution_{rep['scene']}.json")
+    if d is None or not d.get("rows"):
+        return None
+    law = d.get("rheology")
+    runs = [r for r in rep.get("runout", []) if r.get("solver") == "interFoam" and r.get("status") == "ok"
+            and r.get("rheology") == law]
+    rows = sorted(d["rows"], key=lambda x: -x["cell_size_m"])
+    if not runs or len(rows) < 2:
+        return None
+    ke = runs[0]["final_ke_J_per_m"]
+    this = [x for x in rows if abs(x["final_ke"] - ke) <= 1e-9 * abs(ke)]
+    if not this:
+        return None
+    a, b = rows[-2], rows[-1]
+
+    def rel(x: float, y: float) -> float:
+        return (y - x) / y
+    ch = {"ke": rel(a["final_ke"], b["final_ke"]), "centroid": rel(a["centroid_travel_m"], b["centroid_travel_m"]),
+          "front": rel(a["runout_m"], b["runout_m"])}
+    t = this[0]
+    return {"rheology": law, "t_end_s": b["t_end_s"], "this_cell_m": t["cell_size_m"],
+            "finest_pair_cell_m": [a["cell_size_m"], b["cell_size_m"]], "finest_pair_change": ch,
+            "converged": abs(ch["centroid"]) < CONVERGED and abs(ch["front"]) < CONVERGED,
+            "ke_converged": abs(ch["ke"]) < CONVERGED,
+            "this_vs_finest": {"ke": (t["final_ke"] - b["final_ke"]) / b["final_ke"],
+                               "centroid": (t["centroid_travel_m"] - b["centroid_travel_m"]) / b["centroid_travel_m"]},
+            "finest_vs_sph": {"specific_ke": b["final_specific_ke_difference"],
+                              "centroid": b["centroid_travel_difference"]},
+            "rows": [{k: x.get(k) for k in ("cell_size_m", "cells", "wall_time_s", "final_ke", "centroid_travel_m",
+                                            "runout_m", "final_specific_ke_difference", "centroid_travel_difference")}
+                     for x in rows],
+            "command": d.get("command")}
+
+
+def _cap_row(v: dict) -> dict:
+    """The columns of runout_cap's row from a perturbation study's spread of one law."""
+    f = v["runout_m"]
+    return {"median_m": f["median"], "min_m": f["min"], "max_m": f["max"], "runs": f["runs"],
+            "range_over_median": f["range_over_median"], "failed_runs": v.get("failed_runs", 0),
+            "peak_ke_median_J_per_m": v.get("peak_ke_J_per_m", {}).get("median")}
 
 
 # ---------------------------------------------------------------- gathering
@@ -539,6 +646,8 @@ def gather(scene: dict, scene_yaml_text: str, results: Path, bench: Path | list[
         rep["sph_verification"] = sph_verification(report)
         rep["runout_spread"] = runout_spread(rep)
         rep["runout_spacing"] = runout_spacing(rep)
+        rep["runout_cap"] = runout_cap(rep)
+        rep["interfoam_resolution"] = interfoam_resolution(rep)
         if rep["sph_verification"]:
             rep["figures"] += rep["sph_verification"]["figures"]
     return rep
@@ -704,6 +813,53 @@ def markdown_runout_spacing(rep: dict) -> str:
             "--dx`; sph/README.md, \"Pressure floor\"): " + "; ".join(parts) + ".")
 
 
+def markdown_runout_cap(rep: dict) -> str:
+    """The report's paragraph on the SPH front travel against the viscosity cap (runout_cap)."""
+    caps = rep.get("runout_cap")
+    if not caps:
+        return ""
+    parts = []
+    for law, v in caps.items():
+        rows = v["rows"]
+        ranges = " / ".join(f"{100 * x['range_over_median']:.1f}" for x in rows)
+        kes = " / ".join(fmt(x["peak_ke_median_J_per_m"] / 1e6, 3) if x["peak_ke_median_J_per_m"] else "-"
+                         for x in rows)
+        cap_list = " / ".join(f"{x['cap_Pa_s']:.0e}" for x in rows)
+        parts.append(
+            f"{law}: medians of {' / '.join(str(x['runs']) for x in rows)} runs moved by 1 um "
+            f"{' / '.join(fmt(x['median_m']) for x in rows)} m (ranges {ranges} % of them; peak KE medians "
+            f"{kes} MJ/m) at caps {cap_list} Pa s, dx {fmt(v['dx_m'])} m; at most "
+            f"{100 * v['largest_change']:.1f} % from the median at this run's cap ({v['cap_Pa_s']:.0e} Pa s), so "
+            "the median front travel is " + ("" if v["converged"] else "not ")
+            + f"converged within {100 * CONVERGED:g} % in the cap")
+    return ("How far the SPH front travel depends on the viscosity cap of the law (runout.viscosity_cap, "
+            "mu -> infinity as I -> 0; `benchmarks/ruedlingen_sph_runout.py --perturb 4 --cap`; sph/README.md, "
+            "\"The viscosity cap\"): " + "; ".join(parts) + ".")
+
+
+def markdown_interfoam_resolution(rep: dict) -> str:
+    """The report's paragraph on the interFoam cross-check against its cell size (interfoam_resolution)."""
+    v = rep.get("interfoam_resolution")
+    if not v:
+        return ""
+    rows, ch, (a, b) = v["rows"], v["finest_pair_change"], v["finest_pair_cell_m"]
+
+    def j(key: str, scale: float = 1.0, digits: int = 4) -> str:
+        return " / ".join(fmt(x[key] / scale, digits) for x in rows)
+    walls = " / ".join(f"{x['wall_time_s']:.0f}" for x in rows)
+    return (f"How far the interFoam cross-check is converged in cell size (`benchmarks/interfoam_runout_resolution.py`; "
+            f"openfoam_case/README.md; {v['rheology']}, at {fmt(v['t_end_s'])} s): kinetic energy {j('final_ke', 1e6, 3)} MJ/m, "
+            f"centroid travel {j('centroid_travel_m', 1.0, 3)} m, front travel {j('runout_m', 1.0, 3)} m at cells "
+            f"{j('cell_size_m')} m (wall {walls} s); from {fmt(a)} to {fmt(b)} m the kinetic energy moves by "
+            f"{100 * ch['ke']:+.1f} %, the centroid travel by {100 * ch['centroid']:+.1f} % and the front by "
+            f"{100 * ch['front']:+.1f} %, so the centroid and the front are " + ("" if v["converged"] else "not ")
+            + f"converged within {100 * CONVERGED:g} %, the kinetic energy " + ("too" if v["ke_converged"] else "not")
+            + f"; this run ({fmt(v['this_cell_m'])} m cells) is {100 * v['this_vs_finest']['ke']:+.0f} % in kinetic energy and "
+            f"{100 * v['this_vs_finest']['centroid']:+.0f} % in centroid travel from the finest, and the finest differs from "
+            f"the SPH by {100 * v['finest_vs_sph']['specific_ke']:+.1f} % in kinetic energy per unit mass and "
+            f"{100 * v['finest_vs_sph']['centroid']:+.1f} % in centroid travel.")
+
+
 def markdown(rep: dict) -> str:
     first, rows = headline_table(rep)
     md = [f"# {first}", "", rep["description"], ""]
@@ -780,9 +936,9 @@ def markdown(rep: dict) -> str:
                        f"({100 * v['runout_m']['range_over_median']:.0f} % of the median), peak KE range "
                        f"{100 * v['peak_ke_J_per_m']['range_over_median']:.1f} %"
                        for law, v in spread.items()) + ".", ""]
-        para = markdown_runout_spacing(rep)
-        if para:
-            md += [para, ""]
+        for para in (markdown_runout_spacing(rep), markdown_runout_cap(rep), markdown_interfoam_resolution(rep)):
+            if para:
+                md += [para, ""]
     if rep["status"] == "failed":
         fm = rep["failed_mass"]
         md += ["## Failed mass", ""]

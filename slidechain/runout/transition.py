@@ -90,6 +90,12 @@ FRONT_MASS_FRACTION = 0.01
 # spread of runs whose particles are moved by 1 um (14 % with 0.05, 33 % with 0.25). The bound of
 # a soil that does not dilate, 1.0, is a model change (+60 % runout, measured), not a guard.
 DENSITY_FLOOR = 0.25
+# The viscosity of a particle pair in the SPH's viscous term (slidechain-sph viscosity_mean):
+# "arithmetic", mu_i + mu_j (Morris et al. 1997), or "harmonic", 4 mu_i mu_j / (mu_i + mu_j).
+# They agree where the viscosity is smooth; where a plug at the viscosity cap meets a sheared
+# layer the arithmetic pair carries half the cap, the harmonic one at most twice the smaller
+# viscosity (sph/README.md, "The viscosity cap").
+VISCOSITY_MEAN = "arithmetic"
 # The bed of the failed mass (BED_FRICTION): by default (runout.bed_friction_angle 0) the paper's,
 # the rheology's own shear at the wall through the Navier slip length runout.slip_length. With
 # bed_friction_angle phi_b > 0 it is a Coulomb contact instead (slidechain-sph walls.friction
@@ -326,6 +332,7 @@ def build(scene: dict, stability: Path, outdir: Path) -> dict:
             # 2026-12-16), which pulls particles into the bed and, with the wall guard, blew up.
             "tension_cutoff": True,
             "density_floor": DENSITY_FLOOR,
+            "viscosity_mean": VISCOSITY_MEAN,
             # the bed: a Coulomb contact (bed_mu > 0, the rheology acting inside the mass), else
             # the rheology's own shear through the Navier slip length (BED_FRICTION CHOICE above)
             "walls": ({"boundary": "free_slip", "friction": bed_mu, "terrain": "terrain.csv"} if bed_mu > 0

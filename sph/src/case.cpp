@@ -168,6 +168,7 @@ Case parse_case(const std::string& text, const std::string& source, const std::s
   c.tension_cutoff = r.boolean("tension_cutoff", false);
   c.density_floor = r.num("density_floor", 0.0, 0, 1);
   c.artificial_viscosity = r.num("artificial_viscosity", 0.0, 0, 10);
+  c.harmonic_viscosity = r.choice("viscosity_mean", "arithmetic", {"arithmetic", "harmonic"}) == "harmonic";
   c.cfl = r.num("cfl", 0.25, 0, 1, false, true);
   c.force_factor = r.num("force_factor", 0.25, 0, 1, false, true);
   c.viscous_factor = r.num("viscous_factor", 0.125, 0, 1, false, true);

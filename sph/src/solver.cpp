@@ -17,6 +17,14 @@ constexpr size_t kParallelMin = 4096;
 // Verlet skin as a fraction of the support radius R (measured: see README)
 constexpr double kSkin = 0.2;
 
+// The viscosity of a fluid pair in the viscous term, as the sum of the two (the Morris et al.
+// 1997 form takes mu_i + mu_j): arithmetic mu_i + mu_j; harmonic 4 mu_i mu_j / (mu_i + mu_j),
+// equal to it for equal viscosities and at most 4 min(mu_i, mu_j) (case key viscosity_mean).
+inline double pair_mu(double a, double b, bool harmonic) {
+  const double s = a + b;
+  return harmonic ? (s > 0.0 ? 4.0 * a * b / s : 0.0) : s;
+}
+
 template <class T>
 void permute(std::vector<T>& a, const std::vector<int32_t>& order, std::vector<T>& tmp) {
   const size_t n = order.size();
@@ -552,6 +560,7 @@ void Solver::momentum_impl() {
   const size_t n = f_.size();
   const double Vw = dx_ * dx_, e2 = eta2_;
   const double av = c_.artificial_viscosity, avc = av * kernel_.h * c0_;
+  const bool harmonic = c_.harmonic_viscosity;
   const double gx = c_.gx, gy = c_.gy;
   // the bed's Coulomb friction needs the step its velocity change is limited to (none before the first)
   const double dt_step = dt_, mu_bed = dt_ > 0.0 ? c_.wall_friction : 0.0;
@@ -583,7 +592,8 @@ void Solver::momentum_impl() {
           }
           if (Viscous) {
             // m_j (mu_i + mu_j) / (rho_i rho_j) F r^2 / (r^2 + eta^2), applied to (v_i - v_j)
-            const double kv = (mui + mu[j]) * V[j] * F * r2 * rs * inv;
+            // (viscosity_mean harmonic: 4 mu_i mu_j / (mu_i + mu_j) instead of mu_i + mu_j)
+            const double kv = pair_mu(mui, mu[j], harmonic) * V[j] * F * r2 * rs * inv;
             vx += kv * du;
             vy += kv * dv;
           }
@@ -644,6 +654,7 @@ void Solver::momentum_impl() {
 // viscosity and lagged wall ghost velocities; the matrix is symmetric positive definite.
 void Solver::implicit_viscous(double dt) {
   const size_t n = f_.size();
+  const bool harmonic = c_.harmonic_viscosity;
   const double Vw = dx_ * dx_, e2 = eta2_;
   wall_velocity(f_.u, f_.v);
   kff_.resize(n * stride_ff_);
@@ -658,7 +669,7 @@ void Solver::implicit_viscous(double dt) {
         const PairF& q = pf[k];
         const int j = q.j;
         const double r2 = double(q.dx) * q.dx + double(q.dy) * q.dy;
-        const double kv = -f_.m[j] * (mui + f_.mu[j]) / (rhoi * f_.rho[j]) * q.F * r2 / (r2 + e2);
+        const double kv = -f_.m[j] * pair_mu(mui, f_.mu[j], harmonic) / (rhoi * f_.rho[j]) * q.F * r2 / (r2 + e2);
         kff_[i * stride_ff_ + k] = kv;
         S += kv;
       }

@@ -30,6 +30,8 @@ TEST(CaseErrors, NamesTheKeyAndValue) {
   EXPECT_NE(error_of("{" + ok + R"(, "typo_key": 1})").find("'typo_key' is not a known key"), std::string::npos);
   EXPECT_NE(error_of("{" + ok + R"(, "walls": {"boundary": "navier_slip"}})").find("walls.slip_length"), std::string::npos);
   EXPECT_NE(error_of("{" + ok + R"(, "walls": {"friction": 3}})").find("walls.friction' = 3"), std::string::npos);
+  EXPECT_NE(error_of("{" + ok + R"(, "viscosity_mean": "geometric"})").find("viscosity_mean' = 'geometric'"),
+            std::string::npos);
   EXPECT_NE(error_of(R"({"dx": 0.05, "end_time": 1, "rheology": "bingham_biviscous", "rheology_coeffs": {"mu_B": 1, "tau_y": -3}})")
                 .find("rheology_coeffs.tau_y' = -3"),
             std::string::npos);

@@ -60,7 +60,11 @@ TEST(Poiseuille, NewtonianImplicit) {
   EXPECT_LT(e, 0.03);
 }
 
-TEST(Poiseuille, BinghamBiviscousImplicit) {
+namespace {
+
+// The bi-viscous Bingham channel, implicit viscous step, with the pair viscosity mu_i + mu_j
+// (viscosity_mean arithmetic) or 4 mu_i mu_j / (mu_i + mu_j) (harmonic): its L2 error.
+double bingham_channel(bool harmonic) {
   const double W = 1.0, rho = 1000, mu = 100.0, gx = 0.08;
   const double G = rho * gx, tau_y = 0.15 * G;  // plug half-width y0 = 0.15 m
   RheologyParams r;
@@ -71,13 +75,22 @@ TEST(Poiseuille, BinghamBiviscousImplicit) {
   r.mu_max = 1e7;
   auto b = cases::poiseuille(0.025, W, 0.5, gx, 1.0, 8.0, r);  // 40 particles across: the plug needs them
   b.c.viscous_solver = ViscousSolver::Implicit;
+  b.c.harmonic_viscosity = harmonic;
   Solver s(b.c, b.in);
   while (s.time() < b.c.end_time - 1e-12) s.step();
   const double e = l2_error(s, W, G, tau_y, mu);
-  std::printf("poiseuille bingham M=1e4 (implicit): %ld steps, %ld CG iterations, L2 %.3f %%\n", s.steps(), s.cg_iterations(),
-              100 * e);
-  EXPECT_LT(e, 0.03);
+  std::printf("poiseuille bingham M=1e4 (implicit, %s pair viscosity): %ld steps, %ld CG iterations, L2 %.3f %%\n",
+              harmonic ? "harmonic" : "arithmetic", s.steps(), s.cg_iterations(), 100 * e);
+  return e;
 }
+
+}  // namespace
+
+TEST(Poiseuille, BinghamBiviscousImplicit) { EXPECT_LT(bingham_channel(false), 0.03); }
+
+// the plug edge is a jump of M = 1e4 in viscosity, where the two pair means differ most; the
+// exact profile holds within the same 3 % with the harmonic one
+TEST(Poiseuille, BinghamBiviscousHarmonicPairViscosity) { EXPECT_LT(bingham_channel(true), 0.03); }
 
 TEST(Poiseuille, NewtonianNavierSlip) {
   // exact: u(y) = G / (2 mu) [y (W - y) + l_s W] for slip length l_s on both walls

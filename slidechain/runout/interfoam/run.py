@@ -64,6 +64,12 @@ from slidechain.core.physics import bulk_density
 from slidechain.runout.transition import SCALED_COEFFS, interfoam_pressure_floor
 
 WRITES = 20               # field writes over the run
+
+# The face viscosity of the momentum equation's laplacian(rho nuEff, U): "linear" (the template's
+# default, the mean of the two cells) or "harmonic" (bounded by twice the smaller cell's: where a
+# plug at the viscosity cap meets a sheared layer; sph/README.md, "The viscosity cap", the same
+# choice as the SPH's viscosity_mean).
+FACE_VISCOSITY = "linear"
 VOLUME_TOLERANCE = 1e-2   # mass-balance error (final + out - initial) / initial that counts as a breach
 
 
@@ -176,6 +182,7 @@ def prepare(transition: Path, rheology: str, outdir: Path, scene_path: Path,
                                "maxDeltaT": "1e-3"},
         "constant/transportProperties": {"slide/rho": repr(rho),
                                          "slide/slidechainRheologyCoeffs/law": rheology, **coeffs},
+        "system/fvSchemes": {"laplacianSchemes/laplacian((rho*nuEff),U)": f"Gauss {FACE_VISCOSITY} corrected"},
     }
     case = fc.prepare(outdir / "case", settings)
     tx = np.linspace(x0, x1, 400)

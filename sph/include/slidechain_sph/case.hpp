@@ -37,6 +37,10 @@ struct Case {
   bool tension_cutoff = false;  // true: p = max(p_EOS, 0) for fluid and walls (a cohesionless mass)
   double density_floor = 0.0;   // > 0: rho >= density_floor * rho0 after every density update (0: off)
   double artificial_viscosity = 0.0;  // Monaghan alpha (0: off), fluid-fluid pairs
+  // viscosity of a fluid pair in the viscous term: false ("arithmetic", Morris et al. 1997) mu_i + mu_j;
+  // true ("harmonic") 4 mu_i mu_j / (mu_i + mu_j), the same for equal viscosities, but bounded by
+  // twice the smaller one where a plug at the cap meets a sheared layer
+  bool harmonic_viscosity = false;
   double cfl = 0.25, force_factor = 0.25, viscous_factor = 0.125;
   ViscousSolver viscous_solver = ViscousSolver::Implicit;
   double cg_tolerance = 1e-8;
