@@ -834,7 +834,7 @@ def markdown_runout_cap(rep: dict) -> str:
             + f"converged within {100 * CONVERGED:g} % in the cap")
     return ("How far the SPH front travel depends on the viscosity cap of the law (runout.viscosity_cap, "
             "mu -> infinity as I -> 0; `benchmarks/ruedlingen_sph_runout.py --perturb 4 --cap`; sph/README.md, "
-            "\"The viscosity cap\"): " + "; ".join(parts) + ".")
+            "\"The viscosity cap of the power law\"): " + "; ".join(parts) + ".")
 
 
 def markdown_interfoam_resolution(rep: dict) -> str:
