@@ -403,16 +403,14 @@ def runout_spread(rep: dict, src: Path = VERIFICATION) -> dict | None:
     +-1 um (benchmarks/ruedlingen_sph_perturb.json, sph/README.md "Sensitivity to the last
     digit"), per rheology: quoted only where the stored study's unperturbed run is this run
     (the same front travel to 1e-6 m), so an edited scene is never given another mass's spread."""
-    d = _read_json(src / PERTURB_FILE)
-    if d is None or d.get("scene") != rep["scene"]:
+    d = _scene_study(src, PERTURB_FILE, rep["scene"])
+    if d is None:
         return None
     out = {}
-    for r in rep.get("runout", []):
-        if (r.get("solver") != "SPH" or r.get("status") != "ok"
-                or "runout_m" not in d.get("spread", {}).get(r["rheology"], {})):
-            continue
-        base = [x for x in d["rows"] if x["rheology"] == r["rheology"] and x.get("perturbation_seed") == 0]
-        if not base or abs(base[0]["runout_m"] - r["front_travel_m"]) > 1e-6:
+    for r in _sph_runs(rep):
+        base = _unperturbed(d, r["rheology"])
+        if ("runout_m" not in d.get("spread", {}).get(r["rheology"], {}) or not base
+                or abs(base["runout_m"] - r["front_travel_m"]) > 1e-6):
             continue
         out[r["rheology"]] = d["spread"][r["rheology"]]
     return out or None
