@@ -12,7 +12,8 @@ Usage: python benchmarks/interfoam_runout_resolution.py [--face-viscosity harmon
        results/NAME (e.g. ruedlingen after `make run`), its interFoam end time, written to
        benchmarks/results/interfoam_runout_resolution_NAME.{csv,json}; with --face-viscosity F,
        the momentum laplacian's face viscosity is F (run.FACE_VISCOSITY; linear by default) and
-       the file's name is ..._F_NAME)
+       the file's name is ..._F_NAME); with --add, the new cell sizes are added to the rows of the
+       stored file (a stored row of the same cell size is replaced) instead of replacing it.
 """
 from __future__ import annotations
 
@@ -47,6 +48,8 @@ def main(argv: list[str]) -> int:
         name = argv[k + 1]
         argv = argv[:k] + argv[k + 2:]
         stem = f"{stem}_{name}"
+    add = "--add" in argv
+    argv = [a for a in argv if a != "--add"]
     SRC = ROOT / "results" / name
     sizes = [float(a) for a in argv] or [0.1, 0.05, 0.025]
     if not (SRC / "runout" / "transition.json").exists():
@@ -80,6 +83,12 @@ def main(argv: list[str]) -> int:
                   f"vs SPH: specific KE {100 * row['final_specific_ke_difference']:+.1f} %, centroid travel "
                   f"{100 * row['centroid_travel_difference']:+.1f} %, KE(t) RMS {100 * row['ke_rms_over_sph_peak']:.1f} %")
     OUT.mkdir(parents=True, exist_ok=True)
+    command = "python benchmarks/interfoam_runout_resolution.py " + " ".join(sys.argv[1:])
+    if add and (OUT / f"{stem}.json").exists():
+        old = json.loads((OUT / f"{stem}.json").read_text())
+        new = {r["cell_size_m"] for r in rows}
+        rows = sorted([r for r in old["rows"] if r["cell_size_m"] not in new] + rows, key=lambda r: -r["cell_size_m"])
+        command = f"{old['command']}; then {command}"
     with open(OUT / f"{stem}.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
@@ -88,8 +97,7 @@ def main(argv: list[str]) -> int:
     (OUT / f"{stem}.json").write_text(json.dumps(
         {"case": f"results/{name} failed mass, interFoam to {rows[0]['t_end_s']:g} s", "rheology": LAW,
          "sph_particle_spacing_m": scene["runout"]["particle_spacing"], "machine": platform.node(),
-         "command": "python benchmarks/interfoam_runout_resolution.py " + " ".join(sys.argv[1:]),
-         "rows": rows}, indent=2) + "\n")
+         "command": command, "rows": rows}, indent=2) + "\n")
     return 0
 
 

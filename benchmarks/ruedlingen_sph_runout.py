@@ -26,7 +26,8 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        in y (signs drawn with seed k; run 0 unperturbed; 1 um is the last digit particles.csv
        holds), written to benchmarks/results/ruedlingen_sph_perturb.json with the median, min
        and max per rheology: the spread a run carries whatever its resolution. Put it before
-       --cap (--perturb N --cap A B ... --dx D: N runs at each cap, the file's name ending in
+       --dx or --cap (--perturb N --dx D: N runs at spacing D, the file's name ending in _dxD;
+       --perturb N --cap A B ... --dx D: N runs at each cap, the file's name ending in
        _dxD, the spread per cap under "spread_by_value").
        With --floor F (before any of the above): the transition's density floor is F instead of
        transition.DENSITY_FLOOR, and the output file's name ends in _floorF (issue 14: which floor
@@ -47,6 +48,8 @@ Usage: python benchmarks/ruedlingen_sph_runout.py [rheology ...] [--dx SPACING .
        file's name ends in _MEAN.
        With --bed-friction DEG (before any of the above): runout.bed_friction_angle is DEG (a
        Coulomb bed; the scene's 0 is the Navier slip bed), and the output file's name ends in _bedDEG.
+       With --respread FILE ...: the spread of each stored perturbation study FILE recomputed from
+       its rows (spread, spread_by_value; no run), e.g. after a quantity was added to spread().
 """
 from __future__ import annotations
 
@@ -74,7 +77,27 @@ END_TIME = 40.0          # s, the scene's cap: the transition's estimate for thi
 PERCENTILES = (1, 5, 10, 50, 90)
 
 
+def respread(paths: list[str]) -> int:
+    """The spread (and spread_by_value) of stored perturbation studies, recomputed from their rows."""
+    for p in paths:
+        f = Path(p)
+        doc = json.loads(f.read_text())
+        if not any(r.get("perturbation_seed") for r in doc["rows"]):
+            print(f"{f}: not a perturbation study (no perturbed run), left as it is", file=sys.stderr)
+            return 2
+        doc["spread"] = spread(doc["rows"])
+        if "spread_by_value" in doc:
+            key = "viscosity_cap_Pa_s"   # the only key a stored study spreads by value (--perturb N --cap ...)
+            vals = dict.fromkeys(r[key] for r in doc["rows"])
+            doc["spread_by_value"] = {f"{v:g}": spread([r for r in doc["rows"] if r[key] == v]) for v in vals}
+        f.write_text(json.dumps(doc, indent=2) + "\n")
+        print(f"rewrote the spread of {f}")
+    return 0
+
+
 def main(argv: list[str]) -> int:
+    if "--respread" in argv:
+        return respread(argv[argv.index("--respread") + 1:])
     if not (SRC / "stability" / "failure.json").exists():
         print(f"{SRC}/stability/failure.json is missing: run `make run` first", file=sys.stderr)
         return 2
@@ -109,6 +132,8 @@ def main(argv: list[str]) -> int:
             k = argv.index(flag)
             if flag == "--perturb":
                 perturb = int(argv[k + 1])
+                if key == "particle_spacing" and "--dx" in sys.argv:
+                    floor += f"_dx{values[0]:g}"   # --perturb N --dx D: N runs at spacing D
             else:
                 if flag == "--cap" and key == "particle_spacing" and len(values) == 1 and "--dx" in sys.argv:
                     scene["runout"]["particle_spacing"] = values[0]   # --cap ... --dx D: at spacing D
@@ -155,7 +180,9 @@ def main(argv: list[str]) -> int:
 
 def spread(rows: list[dict]) -> dict:
     """Per rheology: the runs that blew up, and the median, min, max and (max - min) / median of
-    the runout, stop time, peak kinetic energy and median particle x over those that did not."""
+    the runout (the 1 % front's travel), the travel of the 5 % and 10 % fronts (the 5th and 10th
+    percentiles of the particles' x: the mass moves towards -x on this section), stop time, peak
+    kinetic energy and median particle x over those that did not."""
     out = {}
     for law in dict.fromkeys(r["rheology"] for r in rows):
         ok = [r for r in rows if r["rheology"] == law and r["stop_reason"] != "failed"]
@@ -165,7 +192,9 @@ def spread(rows: list[dict]) -> dict:
             continue
         for name, get in (("runout_m", lambda r: r["runout_m"]), ("t_end_s", lambda r: r["t_end_s"]),
                           ("peak_ke_J_per_m", lambda r: r["peak_ke_J_per_m"]),
-                          ("median_x_m", lambda r: r["x_percentiles_m"]["50"])):
+                          ("median_x_m", lambda r: r["x_percentiles_m"]["50"]),
+                          ("front5_travel_m", lambda r: r["front_initial_x_m"] - r["x_percentiles_m"]["5"]),
+                          ("front10_travel_m", lambda r: r["front_initial_x_m"] - r["x_percentiles_m"]["10"])):
             v = np.array([get(r) for r in ok], float)
             med = float(np.median(v))
             out[law][name] = {"median": med, "min": float(v.min()), "max": float(v.max()), "runs": len(v),

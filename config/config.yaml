@@ -169,6 +169,10 @@ runout:
   # median at 0.1 m (120.6 m) is -1.3 % from the one at 0.075 m (122.3 m; benchmarks/results/ruedlingen_sph_spacing.json,
   # ruedlingen_sph_perturb.json, ruedlingen_sph_perturb_dx0.075.json; sph/README.md "Pressure
   # floor"). It costs 2-4x the run time of 0.15 m (119 / 206 s against 35 / 61 s for the two laws).
+  # For the saturation law only the tip (the 1 % front) converges: the medians of the 5 % front
+  # (95.0 / 105.1 m) move by +9.7 % and of the peak kinetic energy by +3.4 % from 0.1 to 0.075 m
+  # (the report prints them; sph/README.md, "The viscosity cap of the power law", compares the
+  # harmonic pair, with which the bulk converges and the tip does not).
   # end_time is a cap: both laws stop by kinetic energy at 11-17 s; the transition's estimate is 34 s.
   particle_spacing: 0.1
   end_time: 40.0
@@ -196,10 +200,10 @@ runout:
   # CHOICE (run time): interFoam, cells 0.5 m (31 s per law), cross-checks the sliding phase only,
   # the first 3 s (the mass reaches the foot of the slope at ~2.5 s); its mesh covers the section,
   # not the bench the SPH extends. Converged only at finer cells (issue 14): 0.5 / 0.25 / 0.18 /
-  # 0.125 / 0.09 m give a kinetic energy at 3 s of 2.23 / 2.70 / 3.02 / 3.29 / 3.38 MJ/m and a
-  # centroid travel of 13.6 / 15.2 / 15.9 / 16.3 / 16.5 m (the last halving: +2.6 % and +0.7 %,
-  # the front -1.8 %), at 23 / 105 / 191 / 445 / 1059 s of wall time per law
-  # (benchmarks/results/interfoam_runout_resolution_ruedlingen.json; the report prints them): the
-  # shipped 0.5 m is 34 % below the finest in kinetic energy and 17 % in centroid travel.
+  # 0.125 / 0.09 / 0.065 m give a kinetic energy at 3 s of 2.23 / 2.70 / 3.02 / 3.29 / 3.38 / 3.43
+  # MJ/m and a centroid travel of 13.6 / 15.2 / 15.9 / 16.3 / 16.5 / 16.5 m (the last halving:
+  # +1.6 % and -0.03 %, the front -2.8 %), at 23 / 105 / 191 / 445 / 1059 / 2549 s of wall time per
+  # law (benchmarks/results/interfoam_runout_resolution_ruedlingen.json; the report prints them):
+  # the shipped 0.5 m is 35 % below the finest in kinetic energy and 17 % in centroid travel.
   interfoam_cell_size: 0.5
   interfoam_end_time: 3.0

@@ -226,7 +226,7 @@ def test_runout_spread_is_quoted_only_for_the_run_it_was_measured_on(tmp_path):
     spread = {"failed_runs": 1, "runout_m": {"median": 230.0, "min": 220.0, "max": 250.0, "runs": 4, "range_over_median": 30 / 230},
               "peak_ke_J_per_m": {"median": 3.1e6, "min": 3.0e6, "max": 3.2e6, "runs": 4,
                                   "range_over_median": 0.2 / 3.1}}
-    (tmp_path / rp.PERTURB_FILE).write_text(json.dumps({
+    (tmp_path / rp.PERTURB_FILES[0]).write_text(json.dumps({
         "scene": "ruedlingen", "spread": {"saturation_power_law": spread},
         "rows": [{"rheology": "saturation_power_law", "perturbation_seed": 0, "runout_m": 224.499178},
                  {"rheology": "saturation_power_law", "perturbation_seed": 1, "runout_m": 250.0}]}))
@@ -248,7 +248,7 @@ def test_runout_spacing_is_quoted_for_its_run_with_the_change_between_the_finest
              "t_end_s": 20.0, "peak_ke_J_per_m": 3.1e6, "wall_time_s": w}
             for dx, L, w in ((0.2, 225.4, 34.0), (0.15, 243.7, 349.0), (0.1, 156.6, 578.0), (0.075, 167.6, 754.0))]
     rows.append({"rheology": "saturation_power_law", "dx_m": 0.05, "stop_reason": "failed", "error": "blew up"})
-    (tmp_path / rp.SPACING_FILE).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
+    (tmp_path / rp.SPACING_FILES[0]).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
     run = {"solver": "SPH", "status": "ok", "rheology": "saturation_power_law", "front_travel_m": 243.7}
     rep = {"scene": "ruedlingen", "runout": [run, {**run, "solver": "interFoam"}]}
     got = rp.runout_spacing(rep, tmp_path)["saturation_power_law"]
@@ -261,7 +261,7 @@ def test_runout_spacing_is_quoted_for_its_run_with_the_change_between_the_finest
     # the two finest within 2 %: converged only where one run's spread (perturbation study) is
     # below 2 % as well; with the 33 % of the default run, or none measured, it is "within spread"
     rows[3]["runout_m"] = 158.0
-    (tmp_path / rp.SPACING_FILE).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
+    (tmp_path / rp.SPACING_FILES[0]).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
     for spread, converged in ((0.015, True), (0.33, False), (None, False)):
         sp = {"saturation_power_law": {"runout_m": {"range_over_median": spread}}} if spread is not None else None
         got = rp.runout_spacing({**rep, "runout_spread": sp}, tmp_path)["saturation_power_law"]
@@ -282,14 +282,16 @@ def test_runout_spacing_judges_the_medians_where_both_finest_spacings_were_pertu
     law = "saturation_power_law"
     rows = [{"rheology": law, "dx_m": dx, "stop_reason": "ke_below_fraction", "runout_m": L, "t_end_s": 11.0,
              "peak_ke_J_per_m": 3.0e6, "wall_time_s": 100.0} for dx, L in ((0.15, 139.7), (0.1, 118.3), (0.075, 121.1))]
-    (tmp_path / rp.SPACING_FILE).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
+    (tmp_path / rp.SPACING_FILES[0]).write_text(json.dumps({"scene": "ruedlingen", "rows": rows}))
 
-    def study(base: float, median: float, lo: float, hi: float) -> dict:
+    def study(base: float, median: float, lo: float, hi: float, front5: float | None = None) -> dict:
+        sp = {"runout_m": {"median": median, "min": lo, "max": hi, "runs": 4, "range_over_median": (hi - lo) / median}}
+        if front5:
+            sp.update(front5_travel_m={"median": front5}, peak_ke_J_per_m={"median": 30 * front5 * 1e3})
         return {"scene": "ruedlingen", "rows": [{"rheology": law, "perturbation_seed": 0, "runout_m": base,
                                                   "stop_reason": "ke_below_fraction"}],
-                "spread": {law: {"runout_m": {"median": median, "min": lo, "max": hi, "runs": 4,
-                                              "range_over_median": (hi - lo) / median}}}}
-    (tmp_path / rp.PERTURB_FILE).write_text(json.dumps(study(118.3, 120.6, 118.3, 122.1)))
+                "spread": {law: sp}}
+    (tmp_path / rp.PERTURB_FILES[0]).write_text(json.dumps(study(118.3, 120.6, 118.3, 122.1)))
     (tmp_path / "ruedlingen_sph_perturb_dx0.075.json").write_text(json.dumps(study(121.1, 121.0, 119.0, 123.0)))
     run = {"solver": "SPH", "status": "ok", "rheology": law, "front_travel_m": 118.3}
     rep = {"scene": "ruedlingen", "runout": [run]}
@@ -303,6 +305,18 @@ def test_runout_spacing_judges_the_medians_where_both_finest_spacings_were_pertu
     md = rp.markdown_runout_spacing({"runout_spacing": {law: got}})
     assert "the medians of 4 / 4 runs moved by 1 um are 120.6 / 121 m" in md
     assert "a change of +0.3 %, so the median front travel is converged within 2 % at dx 0.1 m" in md
+    assert "front5_median_m" not in m and "the 5 % front" not in md   # not in these studies
+    # with the 5 % front and the peak KE in both studies: their medians' change, by hand
+    # (104.0 - 105.2) / 104.0 = -1.15 %; the KE is 30 kJ/m per metre of that front here
+    (tmp_path / rp.PERTURB_FILES[0]).write_text(json.dumps(study(118.3, 120.6, 118.3, 122.1, 105.2)))
+    (tmp_path / "ruedlingen_sph_perturb_dx0.075.json").write_text(json.dumps(study(121.1, 121.0, 119.0, 123.0, 104.0)))
+    m = rp.runout_spacing(rep, tmp_path)[law]["medians"]
+    assert m["front5_median_m"] == [105.2, 104.0]
+    assert m["front5_change"] == pytest.approx((104.0 - 105.2) / 104.0, rel=1e-12)
+    assert m["peak_ke_change"] == pytest.approx((104.0 - 105.2) / 104.0, rel=1e-12)
+    md = rp.markdown_runout_spacing({"runout_spacing": {law: rp.runout_spacing(rep, tmp_path)[law]}})
+    assert "the medians of the 5 % front (beyond which 5 % of the particles lie) are 105.2 / 104 m (-1.2 %)" in md
+    assert "and of the peak kinetic energy 3.16 / 3.12 MJ/m (-1.2 %)" in md
     # the 0.075 m study of another run (its unperturbed front is not the row's): medians unused
     (tmp_path / "ruedlingen_sph_perturb_dx0.075.json").write_text(json.dumps(study(121.2, 121.0, 119.0, 123.0)))
     got = rp.runout_spacing(rep, tmp_path)[law]
@@ -324,7 +338,7 @@ def test_runout_cap_compares_the_medians_at_other_caps_for_the_same_mass(tmp_pat
         return {law: {"failed_runs": 0, "runout_m": {"median": median, "min": lo, "max": hi, "runs": 4,
                                                      "range_over_median": (hi - lo) / median},
                       "peak_ke_J_per_m": {"median": 3.0e6}}}
-    (tmp_path / rp.PERTURB_FILE).write_text(json.dumps({
+    (tmp_path / rp.PERTURB_FILES[0]).write_text(json.dumps({
         "scene": "ruedlingen", "spread": spread(120.6, 118.3, 122.1),
         "rows": [{**mass, "perturbation_seed": 0, "viscosity_cap_Pa_s": 1e3, "runout_m": 118.3}]}))
 
@@ -353,6 +367,19 @@ def test_runout_cap_compares_the_medians_at_other_caps_for_the_same_mass(tmp_pat
     assert "is converged within 2 % in the cap" in rp.markdown_runout_cap({"runout_cap": {law: got}})
     assert rp.runout_cap({**rep, "scene": "park"}, tmp_path) is None
     assert rp.runout_cap({**rep, "runout": [{**run, "front_travel_m": 118.4}]}, tmp_path) is None
+    # a cap study made with another pair viscosity (the harmonic mean) is not this run's
+    f.write_text(json.dumps({**caps(121.0), "viscosity_mean": "harmonic"}))
+    assert rp.runout_cap(rep, tmp_path) is None
+    # beside the arithmetic study (not converged), the harmonic run reads the harmonic one (converged)
+    f.write_text(json.dumps(caps(123.5)))
+    h = tmp_path / "ruedlingen_sph_perturb_harmonic_dx0.1.json"
+    h.write_text(json.dumps({**caps(121.0), "viscosity_mean": "harmonic"}))
+    assert rp.runout_cap(rep, tmp_path)[law]["converged"] is False
+    got = rp.runout_cap({**rep, "runout": [{**run, "viscosity_mean": "harmonic"}]}, tmp_path)[law]
+    assert got["viscosity_mean"] == "harmonic" and got["converged"] is True
+    assert "harmonic pair viscosity" in rp.markdown_runout_cap({"runout_cap": {law: got}})
+    h.unlink()
+    f.write_text(json.dumps(caps(121.0)))
     f.rename(tmp_path / "ruedlingen_sph_perturb_cap_dx0.15.json")
     assert rp.runout_cap(rep, tmp_path) is None
 
@@ -379,12 +406,16 @@ def test_interfoam_resolution_is_quoted_for_its_run_with_the_changes_between_the
     assert ch["ke"] == pytest.approx((3.375 - 3.288) / 3.375, rel=1e-12)
     assert ch["centroid"] == pytest.approx((16.45 - 16.33) / 16.45, rel=1e-12)
     assert ch["front"] == pytest.approx((18.18 - 18.5) / 18.18, rel=1e-12)
-    assert got["converged"] is True and got["ke_converged"] is False
+    assert got["converged"] == {"ke": False, "centroid": True, "front": True}
     assert got["this_vs_finest"]["ke"] == pytest.approx((2.23 - 3.375) / 3.375, rel=1e-12)
     assert got["finest_vs_sph"] == {"specific_ke": 0.193, "centroid": 0.021}
     md = rp.markdown_interfoam_resolution({"interfoam_resolution": got})
     assert "from 0.125 to 0.09 m the kinetic energy moves by +2.6 %, the centroid travel by +0.7 % and the front by -1.8 %" in md
-    assert "the centroid and the front are converged within 2 %, the kinetic energy not" in md
+    assert "so the centroid travel and the front are converged within 2 %, the kinetic energy not" in md
+    assert rp._converged_clause({"ke": True, "centroid": True, "front": False}) == (
+        "the kinetic energy and the centroid travel are converged within 2 %, the front not")
+    assert rp._converged_clause({"ke": True, "centroid": True, "front": True}) == "all three are converged within 2 %"
+    assert rp._converged_clause({"ke": False, "centroid": False, "front": False}) == "none of the three is converged within 2 %"
     assert rp.interfoam_resolution({**rep, "runout": [{**run, "final_ke_J_per_m": 2.2301e6}]}, tmp_path) is None
     assert rp.interfoam_resolution({**rep, "scene": "park"}, tmp_path) is None
 

@@ -199,7 +199,10 @@ def sph_runout(d: Path, top: tuple[float, float], terrain: np.ndarray) -> dict:
     from slidechain.runout.sph import stop_state
 
     x_last = np.asarray(fr.points, float)[on, 0]
-    downslope = json.loads((d / "case.json").read_text())["output"]["front_direction"]
+    case = json.loads((d / "case.json").read_text())
+    downslope = case["output"]["front_direction"]
+    # the pair viscosity of the viscous term (slidechain-sph viscosity_mean; its default where unset)
+    out["viscosity_mean"] = case.get("viscosity_mean", "arithmetic")
     out["at_stop"] = stop_state(x_last, np.hypot(v[on, 0], v[on, 1]), s["t"], s["front"],
                                 m["front_initial"], m.get("front_mass_fraction", 0.0), downslope) if on.any() else None
     return out
@@ -339,18 +342,25 @@ def tool_versions() -> dict[str, str]:
 # The granular verification of the SPH solver (sph/README.md, "Column collapse"): the stored
 # benchmark results the report quotes beside a runout (workflow/rules/report.smk declares them).
 VERIFICATION = ROOT / "benchmarks" / "results"
-PERTURB_FILE = "ruedlingen_sph_perturb.json"
-SPACING_FILE = "ruedlingen_sph_spacing.json"
 CONVERGED = 0.02       # issue 14: a front travel that moves by less between the two finest spacings
-# the perturbation studies at spacings other than the scene's (benchmarks/ruedlingen_sph_runout.py
-# --perturb N --dx D, renamed to ..._dx<D>.json): the median front travel at the finest spacings
-PERTURB_DX_FILES = ("ruedlingen_sph_perturb_dx0.075.json", "ruedlingen_sph_perturb_dx0.15.json")
-# the perturbation study at other viscosity caps of the power law (--perturb N --cap A B ... --dx D,
-# renamed to ..._cap_dx<D>.json): the median front travel against runout.viscosity_cap
-CAP_FILES = ("ruedlingen_sph_perturb_cap_dx0.1.json",)
+# The stored studies of the scene's failed mass (benchmarks/ruedlingen_sph_runout.py), each quoted
+# only for the run it contains (its unperturbed run or row has this run's front travel to 1e-6 m),
+# the first that does in each list. Perturbation studies (--perturb N [--dx D], one or both laws):
+PERTURB_FILES = ("ruedlingen_sph_perturb.json", "ruedlingen_sph_perturb_dx0.075.json",
+                 "ruedlingen_sph_perturb_dx0.15.json",
+                 # the harmonic pair viscosity at the cap 1e5 Pa s (sph/README.md, "The viscosity cap")
+                 "ruedlingen_sph_perturb_cap100000_harmonic_dx0.1_power_law.json",
+                 "ruedlingen_sph_perturb_cap100000_harmonic_dx0.075_power_law.json",
+                 "ruedlingen_sph_perturb_cap100000_harmonic_dx0.1_bingham.json",
+                 "ruedlingen_sph_perturb_cap100000_harmonic_dx0.075_bingham.json")
+# spacing studies (--dx D ...):
+SPACING_FILES = ("ruedlingen_sph_spacing.json", "ruedlingen_sph_spacing_cap100000_harmonic.json")
+# perturbation studies at other viscosity caps of the power law (--perturb N --cap A B ... --dx D):
+# the median front travel against runout.viscosity_cap, for the same mass and pair viscosity
+CAP_FILES = ("ruedlingen_sph_perturb_cap_dx0.1.json", "ruedlingen_sph_perturb_harmonic_dx0.1.json")
 VERIFICATION_FILES = ("sph_column_collapse.json", "sph_column_collapse.png",
-                      "sph_granular_collapse.json", "sph_granular_collapse.png", PERTURB_FILE, SPACING_FILE,
-                      *PERTURB_DX_FILES, *CAP_FILES)
+                      "sph_granular_collapse.json", "sph_granular_collapse.png",
+                      *PERTURB_FILES, *SPACING_FILES, *CAP_FILES)
 
 
 def sph_verification(report: Path, src: Path = VERIFICATION) -> dict | None:
@@ -398,44 +408,49 @@ def _unperturbed(d: dict, law: str) -> dict | None:
                  and x.get("stop_reason") != "failed"), None)
 
 
+def _perturbed(src: Path, scene: str, law: str, front: float) -> tuple[str, dict] | None:
+    """The first perturbation study of PERTURB_FILES whose unperturbed run of ``law`` has the front
+    travel ``front`` (to 1e-6 m) and that gives the spread of its front travel: (file, study)."""
+    for name in PERTURB_FILES:
+        d = _scene_study(src, name, scene)
+        base = _unperturbed(d, law) if d is not None else None
+        if (base and "runout_m" in d.get("spread", {}).get(law, {})
+                and abs(base["runout_m"] - front) <= 1e-6):
+            return name, d
+    return None
+
+
 def runout_spread(rep: dict, src: Path = VERIFICATION) -> dict | None:
     """The spread of the SPH front travel of this failed mass when every particle is moved by
-    +-1 um (benchmarks/ruedlingen_sph_perturb.json, sph/README.md "Sensitivity to the last
-    digit"), per rheology: quoted only where the stored study's unperturbed run is this run
+    +-1 um (benchmarks/ruedlingen_sph_perturb*.json, sph/README.md "Sensitivity to the last
+    digit"), per rheology: quoted only from a stored study whose unperturbed run is this run
     (the same front travel to 1e-6 m), so an edited scene is never given another mass's spread."""
-    d = _scene_study(src, PERTURB_FILE, rep["scene"])
-    if d is None:
-        return None
     out = {}
     for r in _sph_runs(rep):
-        base = _unperturbed(d, r["rheology"])
-        if ("runout_m" not in d.get("spread", {}).get(r["rheology"], {}) or not base
-                or abs(base["runout_m"] - r["front_travel_m"]) > 1e-6):
-            continue
-        out[r["rheology"]] = d["spread"][r["rheology"]]
+        got = _perturbed(src, rep["scene"], r["rheology"], r["front_travel_m"])
+        if got:
+            out[r["rheology"]] = got[1]["spread"][r["rheology"]]
     return out or None
 
 
 def perturbed_median(src: Path, scene_name: str, law: str, row: dict) -> dict | None:
     """The front travel over the perturbed runs (median, min, max, runs, range_over_median) at the
     spacing of ``row`` (a row of the spacing study), from the perturbation study whose unperturbed
-    run of ``law`` is that row (the same front travel to 1e-6 m): PERTURB_FILE (the scene's
-    spacing) or ruedlingen_sph_perturb_dx<D>.json. None where no study matches."""
-    for name in (PERTURB_FILE, f"ruedlingen_sph_perturb_dx{row['dx_m']:g}.json"):
-        d = _scene_study(src, name, scene_name)
-        if d is None:
-            continue
-        base = _unperturbed(d, law)
-        v = d.get("spread", {}).get(law, {}).get("runout_m")
-        if base and v and abs(base["runout_m"] - row["runout_m"]) <= 1e-6:
-            return {"file": name, **v}
-    return None
+    run of ``law`` is that row (the same front travel to 1e-6 m; PERTURB_FILES). None where no
+    study matches."""
+    got = _perturbed(src, scene_name, law, row["runout_m"])
+    if not got:
+        return None
+    sp = got[1]["spread"][law]
+    # the medians of the 5 % front's travel and of the peak KE, where the study gives them
+    return {"file": got[0], **sp["runout_m"], "front5_median_m": sp.get("front5_travel_m", {}).get("median"),
+            "peak_ke_median_J_per_m": sp.get("peak_ke_J_per_m", {}).get("median")}
 
 
 def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
-    """The SPH front travel of this failed mass against the particle spacing (the stored study
-    benchmarks/ruedlingen_sph_spacing.json, sph/README.md "Pressure floor"), per rheology: quoted only
-    where one of the study's rows is this run (the same front travel to 1e-6 m). Gives the rows
+    """The SPH front travel of this failed mass against the particle spacing (the stored studies
+    SPACING_FILES, sph/README.md "Pressure floor"), per rheology: quoted only from the first
+    study one of whose rows is this run (the same front travel to 1e-6 m). Gives the rows
     (spacing, front travel, stop time, peak KE, wall time; failed runs with their error), the
     change of the front travel between the two finest spacings that ran, whether it is below
     CONVERGED, and how far this run's front travel is from the finest one's. Converged needs
@@ -445,15 +460,16 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
     spread is not. Where both finest spacings have a perturbation study (perturbed_median), the
     answer is the medians': "medians" gives them, their runs and ranges, and their change, and
     converged is that change below CONVERGED (a single run's spread is then quoted beside it)."""
-    d = _scene_study(src, SPACING_FILE, rep["scene"])
-    if d is None:
-        return None
+    studies = [d for d in (_scene_study(src, n, rep["scene"]) for n in SPACING_FILES) if d is not None]
     out = {}
     for r in _sph_runs(rep):
-        rows = sorted((x for x in d.get("rows", []) if x.get("rheology") == r["rheology"]), key=lambda x: -x["dx_m"])
-        ok = [x for x in rows if x.get("stop_reason") != "failed"]
-        this = [x for x in ok if abs(x["runout_m"] - r["front_travel_m"]) <= 1e-6]
-        if not this or len(ok) < 2:
+        for d in studies:
+            rows = sorted((x for x in d.get("rows", []) if x.get("rheology") == r["rheology"]), key=lambda x: -x["dx_m"])
+            ok = [x for x in rows if x.get("stop_reason") != "failed"]
+            this = [x for x in ok if abs(x["runout_m"] - r["front_travel_m"]) <= 1e-6]
+            if this and len(ok) >= 2:
+                break
+        else:
             continue
         a, b = ok[-2], ok[-1]
         change = (b["runout_m"] - a["runout_m"]) / b["runout_m"]
@@ -466,6 +482,9 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
                    "runs": [ma["runs"], mb["runs"]], "range_over_median": [ma["range_over_median"], mb["range_over_median"]],
                    "files": [ma["file"], mb["file"]], "change": (mb["median"] - ma["median"]) / mb["median"],
                    "this_vs_finest": (r["front_travel_m"] - mb["median"]) / mb["median"]}
+            for k, ch in (("front5_median_m", "front5_change"), ("peak_ke_median_J_per_m", "peak_ke_change")):
+                if ma[k] and mb[k]:   # the bulk of the mass beside its tip
+                    med[k], med[ch] = [ma[k], mb[k]], (mb[k] - ma[k]) / mb[k]
         out[r["rheology"]] = {
             "rows": [{"dx_m": x["dx_m"], "particles": x.get("particles"), "stop_reason": x["stop_reason"],
                       "runout_m": x.get("runout_m"), "t_end_s": x.get("t_end_s"),
@@ -482,40 +501,42 @@ def runout_spacing(rep: dict, src: Path = VERIFICATION) -> dict | None:
 
 def runout_cap(rep: dict, src: Path = VERIFICATION) -> dict | None:
     """The SPH front travel of this failed mass against the viscosity cap of its law, per
-    rheology: the median over the perturbed runs at this run's cap (PERTURB_FILE, whose
-    unperturbed run is this run, to 1e-6 m) beside the medians at other caps from
-    ruedlingen_sph_perturb_cap_dx<D>.json (D this run's spacing; only rows of the same mass:
-    scene, spacing, particle count and pressure floor). Gives per cap (ascending) the median,
-    range and runs of the front travel and the median peak KE; "largest_change" is the largest
-    |median(cap) - median(this cap)| / median(this cap) over the other caps, and converged is
-    that below CONVERGED: raising (or lowering) the cap moves the median front travel by less."""
-    d = _scene_study(src, PERTURB_FILE, rep["scene"])
-    if d is None:
-        return None
+    rheology: the median over the perturbed runs at this run's cap (the study of PERTURB_FILES
+    whose unperturbed run is this run, to 1e-6 m) beside the medians at other caps from the first
+    study of CAP_FILES with rows of the same mass (scene, spacing, particle count and pressure
+    floor) and the same pair viscosity (the study's viscosity_mean, arithmetic where it names none,
+    as the run's case). Gives per cap (ascending) the median, range and runs of the front travel
+    and the median peak KE; "largest_change" is the largest |median(cap) - median(this cap)| /
+    median(this cap) over the other caps, and converged is that below CONVERGED: raising (or
+    lowering) the cap moves the median front travel by less."""
     out = {}
     for r in _sph_runs(rep):
         law = r["rheology"]
-        b = _unperturbed(d, law)
-        sp = d.get("spread", {}).get(law, {})
-        if not b or "runout_m" not in sp or abs(b["runout_m"] - r["front_travel_m"]) > 1e-6:
+        got = _perturbed(src, rep["scene"], law, r["front_travel_m"])
+        if not got:
             continue
-        c = _scene_study(src, f"ruedlingen_sph_perturb_cap_dx{b['dx_m']:g}.json", rep["scene"])
-        if c is None:
-            continue
-        same = [x for x in c.get("rows", []) if x.get("rheology") == law and x.get("dx_m") == b["dx_m"]
-                and x.get("particles") == b.get("particles") and x.get("p_min_Pa") == b.get("p_min_Pa")]
-        caps = sorted({x["viscosity_cap_Pa_s"] for x in same} - {b["viscosity_cap_Pa_s"]})
-        rows = [{"cap_Pa_s": b["viscosity_cap_Pa_s"], "this_run": True, **_cap_row(sp)}]
-        for cap in caps:
-            v = c.get("spread_by_value", {}).get(f"{cap:g}", {}).get(law, {})
-            if "runout_m" in v:
-                rows.append({"cap_Pa_s": cap, "this_run": False, **_cap_row(v)})
-        if len(rows) < 2:
+        b, sp = _unperturbed(got[1], law), got[1]["spread"][law]
+        pair = r.get("viscosity_mean", "arithmetic")
+        for name in CAP_FILES:
+            c = _scene_study(src, name, rep["scene"])
+            if c is None or c.get("viscosity_mean", "arithmetic") != pair:
+                continue
+            same = [x for x in c.get("rows", []) if x.get("rheology") == law and x.get("dx_m") == b["dx_m"]
+                    and x.get("particles") == b.get("particles") and x.get("p_min_Pa") == b.get("p_min_Pa")]
+            caps = sorted({x["viscosity_cap_Pa_s"] for x in same} - {b["viscosity_cap_Pa_s"]})
+            rows = [{"cap_Pa_s": b["viscosity_cap_Pa_s"], "this_run": True, **_cap_row(sp)}]
+            for cap in caps:
+                v = c.get("spread_by_value", {}).get(f"{cap:g}", {}).get(law, {})
+                if "runout_m" in v:
+                    rows.append({"cap_Pa_s": cap, "this_run": False, **_cap_row(v)})
+            if len(rows) >= 2:
+                break
+        else:
             continue
         rows.sort(key=lambda x: x["cap_Pa_s"])
         m0 = rows[[x["this_run"] for x in rows].index(True)]["median_m"]
         big = max((abs(x["median_m"] - m0) / m0 for x in rows if not x["this_run"]))
-        out[law] = {"rows": rows, "cap_Pa_s": b["viscosity_cap_Pa_s"], "dx_m": b["dx_m"],
+        out[law] = {"rows": rows, "cap_Pa_s": b["viscosity_cap_Pa_s"], "dx_m": b["dx_m"], "viscosity_mean": pair,
                     "largest_change": big, "converged": big < CONVERGED, "command": c.get("command")}
     return out or None
 
@@ -526,8 +547,8 @@ def interfoam_resolution(rep: dict, src: Path = VERIFICATION) -> dict | None:
     where one of its rows is this run (the same kinetic energy at the end, to 1e-9 of it). Gives
     the rows (cell size, cells, wall time, KE at the end, centroid travel, front travel, the
     differences to the SPH run), the changes of the KE, the centroid travel and the front travel
-    between the two finest cell sizes, converged (the centroid and the front within CONVERGED)
-    and ke_converged (the KE within it), and how far this run is from the finest."""
+    between the two finest cell sizes, converged (per quantity: the change within CONVERGED), and
+    how far this run is from the finest."""
     d = _read_json(src / f"interfoam_runout_resolution_{rep['scene']}.json")
     if d is None or not d.get("rows"):
         return None
@@ -550,8 +571,7 @@ def interfoam_resolution(rep: dict, src: Path = VERIFICATION) -> dict | None:
     t = this[0]
     return {"rheology": law, "t_end_s": b["t_end_s"], "this_cell_m": t["cell_size_m"],
             "finest_pair_cell_m": [a["cell_size_m"], b["cell_size_m"]], "finest_pair_change": ch,
-            "converged": abs(ch["centroid"]) < CONVERGED and abs(ch["front"]) < CONVERGED,
-            "ke_converged": abs(ch["ke"]) < CONVERGED,
+            "converged": {k: abs(c) < CONVERGED for k, c in ch.items()},
             "this_vs_finest": {"ke": (t["final_ke"] - b["final_ke"]) / b["final_ke"],
                                "centroid": (t["centroid_travel_m"] - b["centroid_travel_m"]) / b["centroid_travel_m"]},
             "finest_vs_sph": {"specific_ke": b["final_specific_ke_difference"],
@@ -782,7 +802,12 @@ def markdown_medians(v: dict) -> str:
             f"(ranges {100 * ra:.1f} / {100 * rb:.1f} % of them), a change of {100 * m['change']:+.1f} %, so the "
             "median front travel is " + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} % "
             f"at dx {fmt(a)} m, and this run (dx {fmt(v['this_dx_m'])} m) is {100 * m['this_vs_finest']:+.1f} % "
-            "from the finest median")
+            "from the finest median"
+            + (f"; the medians of the 5 % front (beyond which 5 % of the particles lie) are "
+               f"{' / '.join(fmt(x) for x in m['front5_median_m'])} m ({100 * m['front5_change']:+.1f} %)"
+               if "front5_median_m" in m else "")
+            + (f" and of the peak kinetic energy {' / '.join(fmt(x / 1e6, 3) for x in m['peak_ke_median_J_per_m'])} "
+               f"MJ/m ({100 * m['peak_ke_change']:+.1f} %)" if "peak_ke_median_J_per_m" in m else ""))
 
 
 def markdown_runout_spacing(rep: dict) -> str:
@@ -826,13 +851,32 @@ def markdown_runout_cap(rep: dict) -> str:
         parts.append(
             f"{law}: medians of {' / '.join(str(x['runs']) for x in rows)} runs moved by 1 um "
             f"{' / '.join(fmt(x['median_m']) for x in rows)} m (ranges {ranges} % of them; peak KE medians "
-            f"{kes} MJ/m) at caps {cap_list} Pa s, dx {fmt(v['dx_m'])} m; at most "
+            f"{kes} MJ/m) at caps {cap_list} Pa s, dx {fmt(v['dx_m'])} m, {v.get('viscosity_mean', 'arithmetic')} "
+            "pair viscosity; at most "
             f"{100 * v['largest_change']:.1f} % from the median at this run's cap ({v['cap_Pa_s']:.0e} Pa s), so "
             "the median front travel is " + ("" if v["converged"] else "not ")
             + f"converged within {100 * CONVERGED:g} % in the cap")
     return ("How far the SPH front travel depends on the viscosity cap of the law (runout.viscosity_cap, "
             "mu -> infinity as I -> 0; `benchmarks/ruedlingen_sph_runout.py --perturb 4 --cap`; sph/README.md, "
             "\"The viscosity cap of the power law\"): " + "; ".join(parts) + ".")
+
+
+def _converged_clause(conv: dict) -> str:
+    """'the kinetic energy and the centroid travel are converged within 2 %, the front not' from
+    {"ke": True, "centroid": True, "front": False}."""
+    names = {"ke": "the kinetic energy", "centroid": "the centroid travel", "front": "the front"}
+
+    def join(keys: list[str]) -> str:
+        words = [names[k] for k in keys]
+        return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " and " + words[-1]
+    yes = [k for k in names if conv.get(k)]
+    no = [k for k in names if k in conv and not conv[k]]
+    within = f"converged within {100 * CONVERGED:g} %"
+    if not no:
+        return f"all three are {within}"
+    if not yes:
+        return f"none of the three is {within}"
+    return f"{join(yes)} {'is' if len(yes) == 1 else 'are'} {within}, {join(no)} not"
 
 
 def markdown_interfoam_resolution(rep: dict) -> str:
@@ -850,8 +894,7 @@ def markdown_interfoam_resolution(rep: dict) -> str:
             f"centroid travel {j('centroid_travel_m', 1.0, 3)} m, front travel {j('runout_m', 1.0, 3)} m at cells "
             f"{j('cell_size_m')} m (wall {walls} s); from {fmt(a)} to {fmt(b)} m the kinetic energy moves by "
             f"{100 * ch['ke']:+.1f} %, the centroid travel by {100 * ch['centroid']:+.1f} % and the front by "
-            f"{100 * ch['front']:+.1f} %, so the centroid and the front are " + ("" if v["converged"] else "not ")
-            + f"converged within {100 * CONVERGED:g} %, the kinetic energy " + ("too" if v["ke_converged"] else "not")
+            f"{100 * ch['front']:+.1f} %, so " + _converged_clause(v["converged"])
             + f"; this run ({fmt(v['this_cell_m'])} m cells) is {100 * v['this_vs_finest']['ke']:+.0f} % in kinetic energy and "
             f"{100 * v['this_vs_finest']['centroid']:+.0f} % in centroid travel from the finest, and the finest differs from "
             f"the SPH by {100 * v['finest_vs_sph']['specific_ke']:+.1f} % in kinetic energy per unit mass and "
