@@ -86,8 +86,8 @@ def respread(paths: list[str]) -> int:
             print(f"{f}: not a perturbation study (no perturbed run), left as it is", file=sys.stderr)
             return 2
         doc["spread"] = spread(doc["rows"])
-        if "spread_by_value" in doc:
-            key = "viscosity_cap_Pa_s"   # the only key a stored study spreads by value (--perturb N --cap ...)
+        if "spread_by_value" in doc:   # by the key whose value varies over the rows (--cap or --dx)
+            key = next(k for k in ("viscosity_cap_Pa_s", "dx_m") if len({r.get(k) for r in doc["rows"]}) > 1)
             vals = dict.fromkeys(r[key] for r in doc["rows"])
             doc["spread_by_value"] = {f"{v:g}": spread([r for r in doc["rows"] if r[key] == v]) for v in vals}
         f.write_text(json.dumps(doc, indent=2) + "\n")

@@ -316,7 +316,7 @@ def test_runout_spacing_judges_the_medians_where_both_finest_spacings_were_pertu
     assert m["peak_ke_change"] == pytest.approx((104.0 - 105.2) / 104.0, rel=1e-12)
     md = rp.markdown_runout_spacing({"runout_spacing": {law: rp.runout_spacing(rep, tmp_path)[law]}})
     assert "the medians of the 5 % front (beyond which 5 % of the particles lie) are 105.2 / 104 m (-1.2 %)" in md
-    assert "and of the peak kinetic energy 3.16 / 3.12 MJ/m (-1.2 %)" in md
+    assert "; the medians of the peak kinetic energy are 3.156 / 3.12 MJ/m (-1.2 %)" in md
     # the 0.075 m study of another run (its unperturbed front is not the row's): medians unused
     (tmp_path / "ruedlingen_sph_perturb_dx0.075.json").write_text(json.dumps(study(121.2, 121.0, 119.0, 123.0)))
     got = rp.runout_spacing(rep, tmp_path)[law]

@@ -803,11 +803,13 @@ def markdown_medians(v: dict) -> str:
             "median front travel is " + ("" if v["converged"] else "not ") + f"converged within {100 * CONVERGED:g} % "
             f"at dx {fmt(a)} m, and this run (dx {fmt(v['this_dx_m'])} m) is {100 * m['this_vs_finest']:+.1f} % "
             "from the finest median"
-            + (f"; the medians of the 5 % front (beyond which 5 % of the particles lie) are "
-               f"{' / '.join(fmt(x) for x in m['front5_median_m'])} m ({100 * m['front5_change']:+.1f} %)"
-               if "front5_median_m" in m else "")
-            + (f" and of the peak kinetic energy {' / '.join(fmt(x / 1e6, 3) for x in m['peak_ke_median_J_per_m'])} "
-               f"MJ/m ({100 * m['peak_ke_change']:+.1f} %)" if "peak_ke_median_J_per_m" in m else ""))
+            + "".join(f"; the medians of {what} are {' / '.join(fmt(x / scale, 4) for x in m[k])} {unit} "
+                      f"({100 * m[ch]:+.1f} %)"
+                      for k, ch, what, scale, unit in (
+                          ("front5_median_m", "front5_change",
+                           "the 5 % front (beyond which 5 % of the particles lie)", 1.0, "m"),
+                          ("peak_ke_median_J_per_m", "peak_ke_change", "the peak kinetic energy", 1e6, "MJ/m"))
+                      if k in m))
 
 
 def markdown_runout_spacing(rep: dict) -> str:
